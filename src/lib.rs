@@ -1,0 +1,8 @@
+//! rockjet: SPH simulation of supercritical-CO2 and water jets breaking rock.
+//!
+//! This crate is the physics library. It never prints, never panics on user input and knows
+//! nothing of the command line, plotting or file formats; the `rockjet` binary's harness and
+//! CLI (under `src/harness/` and `src/main.rs`) build on it.
+
+pub mod kernel;
+pub mod quadrature;

@@ -40,16 +40,19 @@ impl GaussLegendre {
         Self { nodes, weights }
     }
 
-    /// Integral of `f` over [a, b].
-    pub fn integrate(&self, a: f64, b: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+    /// The rule's (node, weight) pairs mapped to [a, b].
+    pub fn points(&self, a: f64, b: f64) -> impl Iterator<Item = (f64, f64)> + '_ {
         let half = 0.5 * (b - a);
         let mid = 0.5 * (a + b);
         self.nodes
             .iter()
             .zip(&self.weights)
-            .map(|(&x, &w)| w * f(mid + half * x))
-            .sum::<f64>()
-            * half
+            .map(move |(&x, &w)| (mid + half * x, w * half))
+    }
+
+    /// Integral of `f` over [a, b].
+    pub fn integrate(&self, a: f64, b: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+        self.points(a, b).map(|(x, w)| w * f(x)).sum()
     }
 
     /// Integral of `f` over [a, b] split into `panels` equal panels, each with this rule.

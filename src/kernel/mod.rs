@@ -8,6 +8,7 @@
 //! code path; `D` outside 1..=3 is a compile-time error.
 
 mod cubic_spline;
+pub mod fourier;
 mod wendland;
 
 pub use cubic_spline::CubicSpline;

@@ -1,0 +1,151 @@
+//! PNG line plots with plotters. Text is drawn with DejaVu Sans embedded in the binary
+//! (assets/fonts, Bitstream Vera licence beside it), so plots render on machines without fonts.
+
+use super::report::{commit, temporary_path};
+use super::HarnessError;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+fn register_font() {
+    REGISTER.call_once(|| {
+        // The font is a compile-time constant known to parse (tested below); a failure here
+        // would only mean missing text, so it is not worth an error path of its own.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+/// One named line of points.
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    /// Dashed lines mark bounds and references rather than data.
+    pub dashed: bool,
+}
+
+/// A line plot with linear x and linear or logarithmic y.
+pub struct LinePlot<'a> {
+    pub title: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub log_y: bool,
+    pub series: Vec<Series>,
+}
+
+impl LinePlot<'_> {
+    /// Draws the plot into `path` (PNG, 1000 x 700 pixels), atomically.
+    pub fn write(&self, path: &Path) -> Result<(), HarnessError> {
+        register_font();
+        let temporary = temporary_path(path);
+        self.draw(&temporary).map_err(|message| HarnessError::Plot {
+            path: path.into(),
+            message,
+        })?;
+        commit(&temporary, path)
+    }
+
+    fn draw(&self, path: &Path) -> Result<(), String> {
+        let err = |e: &dyn std::fmt::Display| e.to_string();
+        let points = self.series.iter().flat_map(|s| s.points.iter());
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for &(x, y) in points.filter(|(x, y)| x.is_finite() && y.is_finite() && (!self.log_y || *y > 0.0)) {
+            (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+        }
+        if x0 > x1 {
+            return Err("no finite points to plot".into());
+        }
+        let pad_x = 0.05 * (x1 - x0).max(1e-12);
+        let root = BitMapBackend::new(path, (1000, 700)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let mut builder = ChartBuilder::on(&root);
+        builder
+            .caption(self.title, ("sans-serif", 26))
+            .margin(20)
+            .x_label_area_size(55)
+            .y_label_area_size(90);
+        let x_range = (x0 - pad_x)..(x1 + pad_x);
+        macro_rules! finish {
+            ($chart:expr) => {{
+                let mut chart = $chart;
+                chart
+                    .configure_mesh()
+                    .x_desc(self.x_label)
+                    .y_desc(self.y_label)
+                    .label_style(("sans-serif", 16))
+                    .axis_desc_style(("sans-serif", 20))
+                    .draw()
+                    .map_err(|e| err(&e))?;
+                for (i, series) in self.series.iter().enumerate() {
+                    let colour = Palette99::pick(i).to_rgba();
+                    let style = ShapeStyle::from(colour).stroke_width(2);
+                    let data = series.points.iter().copied().filter(|(_, y)| !self.log_y || *y > 0.0);
+                    if series.dashed {
+                        chart
+                            .draw_series(DashedLineSeries::new(data, 10, 6, style))
+                            .map_err(|e| err(&e))?
+                    } else {
+                        chart
+                            .draw_series(LineSeries::new(data.clone(), style).point_size(3))
+                            .map_err(|e| err(&e))?
+                    }
+                    .label(series.label.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+                }
+                chart
+                    .configure_series_labels()
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .label_font(("sans-serif", 15))
+                    .position(SeriesLabelPosition::LowerRight)
+                    .draw()
+                    .map_err(|e| err(&e))?;
+            }};
+        }
+        if self.log_y {
+            let range = (y0 / 3.0)..(y1 * 3.0);
+            finish!(builder.build_cartesian_2d(x_range, range.log_scale()).map_err(|e| err(&e))?);
+        } else {
+            let pad_y = 0.05 * (y1 - y0).max(1e-12);
+            finish!(builder
+                .build_cartesian_2d(x_range, (y0 - pad_y)..(y1 + pad_y))
+                .map_err(|e| err(&e))?);
+        }
+        root.present().map_err(|e| err(&e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_embedded_font_parses() {
+        assert!(plotters::style::register_font("test-font", FontStyle::Normal, FONT).is_ok());
+    }
+
+    #[test]
+    fn writes_a_png_and_refuses_an_empty_plot() {
+        let dir = std::env::temp_dir().join(format!("rockjet-plot-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let mut plot = LinePlot {
+            title: "t",
+            x_label: "x",
+            y_label: "y",
+            log_y: true,
+            series: vec![Series {
+                label: "a".into(),
+                points: vec![(1.0, 1e-3), (2.0, 1e-5)],
+                dashed: false,
+            }],
+        };
+        let path = dir.join("a.png");
+        plot.write(&path).expect("drawn");
+        let bytes = std::fs::read(&path).expect("read");
+        assert_eq!(&bytes[1..4], b"PNG");
+        plot.series[0].points = vec![(1.0, 0.0)];
+        assert!(plot.write(&dir.join("b.png")).is_err(), "only non-positive values on a log axis");
+    }
+}

@@ -18,7 +18,11 @@ use std::time::Instant;
 const TOLERANCES: &str = include_str!("../verification/tolerances.toml");
 
 #[derive(Parser)]
-#[command(name = "rockjet", version, about = "SPH simulation of Sc-CO2 and water jets breaking rock")]
+#[command(
+    name = "rockjet",
+    version,
+    about = "SPH simulation of Sc-CO2 and water jets breaking rock"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -102,17 +106,26 @@ fn verify(
         return Ok(true);
     }
     if let Some(unknown) = selected.iter().find(|s| !names.contains(&s.as_str())) {
-        return Err(UsageError(format!("unknown case `{unknown}`; known cases: {}", names.join(", "))).into());
+        return Err(UsageError(format!(
+            "unknown case `{unknown}`; known cases: {}",
+            names.join(", ")
+        ))
+        .into());
     }
     let (text, origin) = match tolerances {
         Some(path) => (
-            std::fs::read_to_string(path)
-                .map_err(|e| UsageError(format!("cannot read --tolerances {}: {e}", path.display())))?,
+            std::fs::read_to_string(path).map_err(|e| {
+                UsageError(format!("cannot read --tolerances {}: {e}", path.display()))
+            })?,
             path.display().to_string(),
         ),
-        None => (TOLERANCES.to_string(), "verification/tolerances.toml (built in)".to_string()),
+        None => (
+            TOLERANCES.to_string(),
+            "verification/tolerances.toml (built in)".to_string(),
+        ),
     };
-    let table = ToleranceTable::parse(&text, &origin, &names).map_err(|e| UsageError(e.to_string()))?;
+    let table =
+        ToleranceTable::parse(&text, &origin, &names).map_err(|e| UsageError(e.to_string()))?;
     check_writable(out)?;
     if let Some(n) = threads {
         rayon::ThreadPoolBuilder::new()
@@ -158,19 +171,30 @@ fn verify(
 
 fn print_outcome(outcome: &CaseOutcome) {
     let verdict = if outcome.passed() { "PASS" } else { "FAIL" };
-    println!("{verdict} {} ({:.2} s)", outcome.case, outcome.wall_time.as_secs_f64());
+    println!(
+        "{verdict} {} ({:.2} s)",
+        outcome.case,
+        outcome.wall_time.as_secs_f64()
+    );
     if let Some(failure) = &outcome.failure {
         println!("     stopped: {failure}");
     }
     for row in outcome.rows.iter().filter(|r| !r.pass) {
-        let gate = row.tolerance.map(|t| format!("{} {t:e}", row.comparison)).unwrap_or_else(|| "no gate".into());
-        println!("     {} = {:e} ({gate}): {}", row.metric, row.value, row.note);
+        let gate = row
+            .tolerance
+            .map(|t| format!("{} {t:e}", row.comparison))
+            .unwrap_or_else(|| "no gate".into());
+        println!(
+            "     {} = {:e} ({gate}): {}",
+            row.metric, row.value, row.note
+        );
     }
 }
 
 /// Creates `out` and proves it writable before any case runs.
 fn check_writable(out: &Path) -> Result<(), UsageError> {
-    let refuse = |e: std::io::Error| UsageError(format!("cannot write to --out {}: {e}", out.display()));
+    let refuse =
+        |e: std::io::Error| UsageError(format!("cannot write to --out {}: {e}", out.display()));
     std::fs::create_dir_all(out).map_err(refuse)?;
     let probe = report::temporary_path(&out.join("write-probe"));
     std::fs::write(&probe, b"").map_err(refuse)?;

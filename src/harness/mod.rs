@@ -262,17 +262,32 @@ reason = "test"
 
     #[test]
     fn passing_metrics_pass_and_failing_ones_fail() {
-        let ok = outcome(&Toy(vec![Metric::new("error", 0.05), Metric::new("order", 0.9)]), Mode::Quick);
+        let ok = outcome(
+            &Toy(vec![Metric::new("error", 0.05), Metric::new("order", 0.9)]),
+            Mode::Quick,
+        );
         assert!(ok.passed());
-        let bad = outcome(&Toy(vec![Metric::new("error", 0.2), Metric::new("order", 0.9)]), Mode::Quick);
+        let bad = outcome(
+            &Toy(vec![Metric::new("error", 0.2), Metric::new("order", 0.9)]),
+            Mode::Quick,
+        );
         assert!(!bad.passed());
-        let low_order = outcome(&Toy(vec![Metric::new("error", 0.0), Metric::new("order", 0.7)]), Mode::Quick);
+        let low_order = outcome(
+            &Toy(vec![Metric::new("error", 0.0), Metric::new("order", 0.7)]),
+            Mode::Quick,
+        );
         assert!(!low_order.passed());
     }
 
     #[test]
     fn nan_never_passes() {
-        let nan = outcome(&Toy(vec![Metric::new("error", f64::NAN), Metric::new("order", 1.0)]), Mode::Quick);
+        let nan = outcome(
+            &Toy(vec![
+                Metric::new("error", f64::NAN),
+                Metric::new("order", 1.0),
+            ]),
+            Mode::Quick,
+        );
         assert!(!nan.passed());
     }
 
@@ -287,7 +302,11 @@ reason = "test"
     #[test]
     fn an_ungated_metric_fails() {
         let extra = outcome(
-            &Toy(vec![Metric::new("error", 0.0), Metric::new("order", 1.0), Metric::new("surprise", 1.0)]),
+            &Toy(vec![
+                Metric::new("error", 0.0),
+                Metric::new("order", 1.0),
+                Metric::new("surprise", 1.0),
+            ]),
             Mode::Quick,
         );
         assert!(!extra.passed());

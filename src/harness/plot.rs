@@ -18,6 +18,10 @@ fn register_font() {
     });
 }
 
+const WIDTH: u32 = 900;
+const HEIGHT: u32 = 650;
+const LEGEND_WIDTH: u32 = 300;
+
 /// One named line of points.
 pub struct Series {
     pub label: String,
@@ -36,14 +40,15 @@ pub struct LinePlot<'a> {
 }
 
 impl LinePlot<'_> {
-    /// Draws the plot into `path` (PNG, 1000 x 700 pixels), atomically.
+    /// Draws the plot into `path` (PNG, 1200 x 650 pixels), atomically.
     pub fn write(&self, path: &Path) -> Result<(), HarnessError> {
         register_font();
         let temporary = temporary_path(path);
-        self.draw(&temporary).map_err(|message| HarnessError::Plot {
-            path: path.into(),
-            message,
-        })?;
+        self.draw(&temporary)
+            .map_err(|message| HarnessError::Plot {
+                path: path.into(),
+                message,
+            })?;
         commit(&temporary, path)
     }
 
@@ -51,16 +56,20 @@ impl LinePlot<'_> {
         let err = |e: &dyn std::fmt::Display| e.to_string();
         let points = self.series.iter().flat_map(|s| s.points.iter());
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for &(x, y) in points.filter(|(x, y)| x.is_finite() && y.is_finite() && (!self.log_y || *y > 0.0)) {
+        for &(x, y) in
+            points.filter(|(x, y)| x.is_finite() && y.is_finite() && (!self.log_y || *y > 0.0))
+        {
             (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
         }
         if x0 > x1 {
             return Err("no finite points to plot".into());
         }
         let pad_x = 0.05 * (x1 - x0).max(1e-12);
-        let root = BitMapBackend::new(path, (1000, 700)).into_drawing_area();
+        let root = BitMapBackend::new(path, (WIDTH + LEGEND_WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&e))?;
-        let mut builder = ChartBuilder::on(&root);
+        // The legend gets its own column, so it never hides data.
+        let (plot_area, legend_area) = root.split_horizontally(WIDTH);
+        let mut builder = ChartBuilder::on(&plot_area);
         builder
             .caption(self.title, ("sans-serif", 26))
             .margin(20)
@@ -75,13 +84,24 @@ impl LinePlot<'_> {
                     .x_desc(self.x_label)
                     .y_desc(self.y_label)
                     .label_style(("sans-serif", 16))
+                    .y_label_formatter(&|v: &f64| {
+                        if self.log_y {
+                            format!("{v:.0e}")
+                        } else {
+                            format!("{v:.3}")
+                        }
+                    })
                     .axis_desc_style(("sans-serif", 20))
                     .draw()
                     .map_err(|e| err(&e))?;
                 for (i, series) in self.series.iter().enumerate() {
                     let colour = Palette99::pick(i).to_rgba();
                     let style = ShapeStyle::from(colour).stroke_width(2);
-                    let data = series.points.iter().copied().filter(|(_, y)| !self.log_y || *y > 0.0);
+                    let data = series
+                        .points
+                        .iter()
+                        .copied()
+                        .filter(|(_, y)| !self.log_y || *y > 0.0);
                     if series.dashed {
                         chart
                             .draw_series(DashedLineSeries::new(data, 10, 6, style))
@@ -90,28 +110,34 @@ impl LinePlot<'_> {
                         chart
                             .draw_series(LineSeries::new(data.clone(), style).point_size(3))
                             .map_err(|e| err(&e))?
-                    }
-                    .label(series.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+                    };
                 }
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .label_font(("sans-serif", 15))
-                    .position(SeriesLabelPosition::LowerRight)
-                    .draw()
-                    .map_err(|e| err(&e))?;
             }};
         }
         if self.log_y {
             let range = (y0 / 3.0)..(y1 * 3.0);
-            finish!(builder.build_cartesian_2d(x_range, range.log_scale()).map_err(|e| err(&e))?);
+            finish!(builder
+                .build_cartesian_2d(x_range, range.log_scale())
+                .map_err(|e| err(&e))?);
         } else {
             let pad_y = 0.05 * (y1 - y0).max(1e-12);
             finish!(builder
                 .build_cartesian_2d(x_range, (y0 - pad_y)..(y1 + pad_y))
                 .map_err(|e| err(&e))?);
+        }
+        for (i, series) in self.series.iter().enumerate() {
+            let style = ShapeStyle::from(Palette99::pick(i).to_rgba()).stroke_width(3);
+            let y = 60 + 26 * i as i32;
+            legend_area
+                .draw(&PathElement::new(vec![(10, y), (40, y)], style))
+                .map_err(|e| err(&e))?;
+            legend_area
+                .draw(&Text::new(
+                    series.label.as_str(),
+                    (48, y - 8),
+                    ("sans-serif", 16),
+                ))
+                .map_err(|e| err(&e))?;
         }
         root.present().map_err(|e| err(&e))
     }
@@ -146,6 +172,9 @@ mod tests {
         let bytes = std::fs::read(&path).expect("read");
         assert_eq!(&bytes[1..4], b"PNG");
         plot.series[0].points = vec![(1.0, 0.0)];
-        assert!(plot.write(&dir.join("b.png")).is_err(), "only non-positive values on a log axis");
+        assert!(
+            plot.write(&dir.join("b.png")).is_err(),
+            "only non-positive values on a log axis"
+        );
     }
 }

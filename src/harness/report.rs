@@ -9,7 +9,10 @@ use std::path::{Path, PathBuf};
 
 /// The hidden temporary name beside `path`; it keeps the extension, which PNG encoders read.
 pub fn temporary_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy())
+        .unwrap_or_default();
     path.with_file_name(format!(".tmp-{}-{name}", std::process::id()))
 }
 
@@ -58,7 +61,11 @@ struct SummaryRow<'a> {
 }
 
 /// Writes `summary.csv` (header `case,metric,value,tolerance,unit,pass`) and `summary.md`.
-pub fn write_summary(out: &Path, outcomes: &[CaseOutcome], mode_label: &str) -> Result<(), HarnessError> {
+pub fn write_summary(
+    out: &Path,
+    outcomes: &[CaseOutcome],
+    mode_label: &str,
+) -> Result<(), HarnessError> {
     let mut rows = Vec::new();
     for outcome in outcomes {
         rows.extend(outcome.rows.iter().map(|r| SummaryRow {
@@ -87,7 +94,10 @@ pub fn write_summary(out: &Path, outcomes: &[CaseOutcome], mode_label: &str) -> 
     } else {
         write_csv(&csv_path, &rows)?;
     }
-    write_atomic(&out.join("summary.md"), markdown(outcomes, mode_label).as_bytes())
+    write_atomic(
+        &out.join("summary.md"),
+        markdown(outcomes, mode_label).as_bytes(),
+    )
 }
 
 fn markdown(outcomes: &[CaseOutcome], mode_label: &str) -> String {
@@ -160,7 +170,11 @@ mod tests {
         assert_eq!(lines.next(), Some("toy,error,0.5,1.0,1,true"));
         let leftovers = std::fs::read_dir(&dir)
             .expect("list")
-            .filter(|e| e.as_ref().map(|e| e.file_name().to_string_lossy().starts_with(".tmp")).unwrap_or(false))
+            .filter(|e| {
+                e.as_ref()
+                    .map(|e| e.file_name().to_string_lossy().starts_with(".tmp"))
+                    .unwrap_or(false)
+            })
             .count();
         assert_eq!(leftovers, 0, "temporary files left behind");
     }

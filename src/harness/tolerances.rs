@@ -92,18 +92,29 @@ impl ToleranceTable {
                 )));
             }
             if !gate.tolerance.is_finite() {
-                return Err(fail(format!("gate {}.{} has a non-finite tolerance", gate.case, gate.metric)));
+                return Err(fail(format!(
+                    "gate {}.{} has a non-finite tolerance",
+                    gate.case, gate.metric
+                )));
             }
             if gate.reason.trim().is_empty() {
-                return Err(fail(format!("gate {}.{} gives no reason", gate.case, gate.metric)));
+                return Err(fail(format!(
+                    "gate {}.{} gives no reason",
+                    gate.case, gate.metric
+                )));
             }
             let clash = file.gate[..i].iter().any(|earlier| {
                 earlier.case == gate.case
                     && earlier.metric == gate.metric
-                    && (earlier.mode == gate.mode || earlier.mode == Mode::Both || gate.mode == Mode::Both)
+                    && (earlier.mode == gate.mode
+                        || earlier.mode == Mode::Both
+                        || gate.mode == Mode::Both)
             });
             if clash {
-                return Err(fail(format!("gate {}.{} is defined twice for one mode", gate.case, gate.metric)));
+                return Err(fail(format!(
+                    "gate {}.{} is defined twice for one mode",
+                    gate.case, gate.metric
+                )));
             }
         }
         Ok(Self { gates: file.gate })
@@ -117,7 +128,11 @@ impl ToleranceTable {
     }
 
     /// Every gate of `case` that applies to a `run`.
-    pub fn gates_for<'a>(&'a self, case: &'a str, run: Mode) -> impl Iterator<Item = &'a Gate> + 'a {
+    pub fn gates_for<'a>(
+        &'a self,
+        case: &'a str,
+        run: Mode,
+    ) -> impl Iterator<Item = &'a Gate> + 'a {
         self.gates
             .iter()
             .filter(move |g| g.case == case && g.mode.covers(run))
@@ -137,14 +152,19 @@ mod tests {
     #[test]
     fn the_committed_table_parses() {
         let text = include_str!("../../verification/tolerances.toml");
-        let names: Vec<&str> = super::super::cases::all().iter().map(|c| c.name()).collect();
-        ToleranceTable::parse(text, "verification/tolerances.toml", &names).expect("committed table is valid");
+        let names: Vec<&str> = super::super::cases::all()
+            .iter()
+            .map(|c| c.name())
+            .collect();
+        ToleranceTable::parse(text, "verification/tolerances.toml", &names)
+            .expect("committed table is valid");
     }
 
     #[test]
     fn refuses_unknown_keys_cases_and_duplicates() {
         assert!(ToleranceTable::parse(&gate(""), "t", &["a"]).is_ok());
-        let unknown_key = ToleranceTable::parse(&gate("colour = \"red\""), "t", &["a"]).unwrap_err();
+        let unknown_key =
+            ToleranceTable::parse(&gate("colour = \"red\""), "t", &["a"]).unwrap_err();
         assert!(unknown_key.to_string().contains("colour"));
         assert!(ToleranceTable::parse(&gate(""), "t", &["b"]).is_err());
         let twice = format!("{}{}", gate(""), gate("").replace("\"both\"", "\"quick\""));
@@ -158,10 +178,18 @@ mod tests {
         let text = format!(
             "{}{}",
             gate("").replace("\"both\"", "\"quick\""),
-            gate("").replace("\"both\"", "\"full\"").replace("1.0", "0.5")
+            gate("")
+                .replace("\"both\"", "\"full\"")
+                .replace("1.0", "0.5")
         );
         let table = ToleranceTable::parse(&text, "t", &["a"]).expect("valid");
-        assert_eq!(table.find("a", "m", Mode::Quick).map(|g| g.tolerance), Some(1.0));
-        assert_eq!(table.find("a", "m", Mode::Full).map(|g| g.tolerance), Some(0.5));
+        assert_eq!(
+            table.find("a", "m", Mode::Quick).map(|g| g.tolerance),
+            Some(1.0)
+        );
+        assert_eq!(
+            table.find("a", "m", Mode::Full).map(|g| g.tolerance),
+            Some(0.5)
+        );
     }
 }

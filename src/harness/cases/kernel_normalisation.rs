@@ -63,7 +63,8 @@ struct IntegralRow {
 fn lattice_sums<const D: usize>(kernel: KernelKind, h: f64) -> (f64, f64, f64) {
     let reach = (SUPPORT_OVER_H * h).ceil() as i64;
     let side = 2 * reach + 1;
-    let (mut sum, mut grad, mut moment) = (0.0, SVector::<f64, D>::zeros(), SVector::<f64, D>::zeros());
+    let (mut sum, mut grad, mut moment) =
+        (0.0, SVector::<f64, D>::zeros(), SVector::<f64, D>::zeros());
     for index in 0..side.pow(D as u32) {
         let mut rest = index;
         let mut offset = SVector::<f64, D>::zeros();
@@ -86,15 +87,28 @@ fn poisson_prediction<const D: usize>(kernel: KernelKind, h: f64) -> f64 {
     // Half a period of cos(omega x) per panel at the largest |omega| = 2 pi shells sqrt(D).
     let omega_max = 2.0 * std::f64::consts::PI * shells as f64 * (D as f64).sqrt();
     let panels = (omega_max * SUPPORT_OVER_H * h / std::f64::consts::PI).ceil() as usize;
-    lattice_sum_error::<D>(&RadialTransform::new::<_, D>(&kernel, h, panels), 1.0, shells)
+    lattice_sum_error::<D>(
+        &RadialTransform::new::<_, D>(&kernel, h, panels),
+        1.0,
+        shells,
+    )
 }
 
 /// (lattice row, signed lattice error, Poisson prediction) for one kernel, dimension and h/dx.
 fn evaluate(kernel: KernelKind, dim: usize, h: f64) -> (LatticeRow, f64, f64) {
     let ((signed, grad, moment), predicted) = match dim {
-        1 => (lattice_sums::<1>(kernel, h), poisson_prediction::<1>(kernel, h)),
-        2 => (lattice_sums::<2>(kernel, h), poisson_prediction::<2>(kernel, h)),
-        _ => (lattice_sums::<3>(kernel, h), poisson_prediction::<3>(kernel, h)),
+        1 => (
+            lattice_sums::<1>(kernel, h),
+            poisson_prediction::<1>(kernel, h),
+        ),
+        2 => (
+            lattice_sums::<2>(kernel, h),
+            poisson_prediction::<2>(kernel, h),
+        ),
+        _ => (
+            lattice_sums::<3>(kernel, h),
+            poisson_prediction::<3>(kernel, h),
+        ),
     };
     let row = LatticeRow {
         kernel: kernel.name(),
@@ -125,8 +139,10 @@ impl Case for KernelNormalisation {
             .iter()
             .flat_map(|&k| (1..=3).flat_map(move |d| H_OVER_DX.iter().map(move |&h| (k, d, h))))
             .collect();
-        let results: Vec<(LatticeRow, f64, f64)> =
-            combos.par_iter().map(|&(k, d, h)| evaluate(k, d, h)).collect();
+        let results: Vec<(LatticeRow, f64, f64)> = combos
+            .par_iter()
+            .map(|&(k, d, h)| evaluate(k, d, h))
+            .collect();
 
         let integrals: Vec<IntegralRow> = KernelKind::ALL
             .iter()
@@ -167,8 +183,14 @@ impl Case for KernelNormalisation {
                 "quadrature_integral_error_max",
                 max(&mut integrals.iter().map(|r| r.integral_minus_one.abs())),
             ),
-            Metric::new("grad_sum_norm_max", max(&mut lattice.iter().map(|r| r.grad_sum_norm))),
-            Metric::new("first_moment_error_max", max(&mut lattice.iter().map(|r| r.first_moment_error))),
+            Metric::new(
+                "grad_sum_norm_max",
+                max(&mut lattice.iter().map(|r| r.grad_sum_norm)),
+            ),
+            Metric::new(
+                "first_moment_error_max",
+                max(&mut lattice.iter().map(|r| r.first_moment_error)),
+            ),
             Metric::new(
                 "poisson_prediction_discrepancy_max",
                 max(&mut poisson.iter().map(|r| r.difference.abs())),

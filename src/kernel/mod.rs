@@ -4,6 +4,7 @@
 //! one trait supplies W, grad W and dW/dh from the profile f(q) and its slope f'(q):
 //! - grad W = sigma_D / h^(D+1) f'(q) r / |r|,
 //! - dW/dh = -sigma_D / h^(D+1) (D f(q) + q f'(q)).
+//!
 //! The dimension is the const generic `D` of the vector type, so 1-, 2- and 3-D runs share one
 //! code path; `D` outside 1..=3 is a compile-time error.
 
@@ -67,7 +68,7 @@ const fn dimension<const D: usize>() -> usize {
     D
 }
 
-fn normalisation<K: Kernel + ?Sized, const D: usize>(kernel: &K, h: f64) -> f64 {
+fn normalisation<K: Kernel, const D: usize>(kernel: &K, h: f64) -> f64 {
     kernel.sigma()[dimension::<D>() - 1] / h.powi(D as i32)
 }
 

@@ -8,6 +8,7 @@
 //! - C2: psi = (1 - s)^3 (1 + 3s) in 1-D [5/4]; (1 - s)^4 (1 + 4s) in 2-D [7/pi] and 3-D [21/(2 pi)];
 //! - C4: psi = (1 - s)^5 (1 + 5s + 8s^2) in 1-D [3/2]; (1 - s)^6 (1 + 6s + 35/3 s^2) in 2-D [9/pi]
 //!   and 3-D [495/(32 pi)].
+//!
 //! The derivatives below are those of psi with respect to s, halved for d/dq.
 
 use super::Kernel;

@@ -5,4 +5,5 @@
 //! CLI (under `src/harness/` and `src/main.rs`) build on it.
 
 pub mod kernel;
+pub mod material;
 pub mod quadrature;

@@ -1,0 +1,511 @@
+//! Holmquist-Johnson-Cook concrete model: Holmquist, Johnson & Cook (1993), "A computational
+//! constitutive model for concrete subjected to large strains, high strain rates and high
+//! pressures", 14th Int. Symp. Ballistics, 591-600; as ../shared/REFERENCE.md states it.
+//!
+//! - Strength (eq. 1): sigma* = [A (1 - D) + B P*^N] [1 + C ln(eps_dot*)], sigma* <= Smax,
+//!   with sigma* = sigma_eq / fc, P* = P / fc, eps_dot* = eps_dot / EPS0.
+//! - Damage (eq. 2): D = sum (d eps_p + d mu_p) / max(EFMIN, D1 (P* + T*)^D2), 0 <= D <= 1.
+//! - Pressure: elastic P = K_e mu up to (mu_crush, P_crush), K_e = P_crush / mu_crush; a linear crush
+//!   region to (mu_plock, P_lock); locked P = K1 mu_bar + K2 mu_bar^2 + K3 mu_bar^3 with
+//!   mu_bar = (mu - mu_lock) / (1 + mu_lock). Unloading in the crush region along
+//!   K_u = (1 - F) K_e + F K1, F = (mu_max - mu_crush) / (mu_plock - mu_crush); in the locked region
+//!   along K1 (in mu_bar). Tension: P >= -T (1 - D).
+//!
+//! Reading of mu_lock: the LS-DYNA / OpenRadioss one. mu_lock is the offset of the locked strain
+//! mu_bar, and mu_plock, where the crush line meets P_lock, is derived by solving the locked curve
+//! for P = P_lock (0.11055 for the seed's set). Other codes take mu_lock as the strain at P_lock.
+//!
+//! Two choices the 1993 paper leaves open, made here and named:
+//! - For -T*(1 - D) <= P* < 0 the strength falls linearly from A (1 - D) to zero at the tensile
+//!   cut-off (B P*^N has no real value there).
+//! - The rate factor is 1 + C ln(eps_dot*) for eps_dot* >= 1 and 1 below (no strength loss under
+//!   the reference rate), as LS-DYNA's MAT_111 does.
+
+use thiserror::Error;
+
+/// HJC parameters in SI units. Field names carry the units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HjcParameters {
+    pub density_kg_m3: f64,
+    pub shear_modulus_pa: f64,
+    /// Normalised cohesive strength A [-].
+    pub a: f64,
+    /// Normalised pressure hardening B [-].
+    pub b: f64,
+    /// Strain-rate coefficient C [-].
+    pub c: f64,
+    /// Pressure hardening exponent N [-].
+    pub n: f64,
+    /// Quasi-static uniaxial compressive strength fc.
+    pub fc_pa: f64,
+    /// Maximum tensile hydrostatic pressure T.
+    pub tensile_strength_pa: f64,
+    /// Reference strain rate EPS0.
+    pub reference_strain_rate_per_s: f64,
+    /// Minimum plastic strain to fracture EFMIN [-].
+    pub efmin: f64,
+    /// Normalised maximum strength Smax [-].
+    pub smax: f64,
+    pub p_crush_pa: f64,
+    pub mu_crush: f64,
+    pub p_lock_pa: f64,
+    /// Locking offset of mu_bar (LS-DYNA reading, see the module notes).
+    pub mu_lock: f64,
+    pub d1: f64,
+    pub d2: f64,
+    pub k1_pa: f64,
+    pub k2_pa: f64,
+    pub k3_pa: f64,
+}
+
+impl Default for HjcParameters {
+    /// The seed's Table 2, which is the original 1993 concrete (48 MPa), completed with the 1993
+    /// values it omits (C, fc, D1, D2, EPS0) and with G = 14.86 GPa (the seed prints 14.68).
+    fn default() -> Self {
+        Self {
+            density_kg_m3: 2440.0,
+            shear_modulus_pa: 14.86e9,
+            a: 0.79,
+            b: 1.60,
+            c: 0.007,
+            n: 0.61,
+            fc_pa: 48e6,
+            tensile_strength_pa: 4e6,
+            reference_strain_rate_per_s: 1.0,
+            efmin: 0.01,
+            smax: 7.0,
+            p_crush_pa: 16e6,
+            mu_crush: 0.001,
+            p_lock_pa: 0.80e9,
+            mu_lock: 0.10,
+            d1: 0.04,
+            d2: 1.0,
+            k1_pa: 85e9,
+            k2_pa: -171e9,
+            k3_pa: 208e9,
+        }
+    }
+}
+
+impl HjcParameters {
+    /// Reads the fields of LS-DYNA's *MAT_JOHNSON_HOLMQUIST_CONCRETE (MAT_111) in card order,
+    /// in SI units: (RO G A B C N FC) (T EPS0 EFMIN SFMAX PC UC PL UL) (D1 D2 K1 K2 K3). C comes
+    /// before N; MID and FS, which are not material constants, are left out.
+    pub fn from_mat111_cards(v: [f64; 20]) -> Self {
+        Self {
+            density_kg_m3: v[0],
+            shear_modulus_pa: v[1],
+            a: v[2],
+            b: v[3],
+            c: v[4],
+            n: v[5],
+            fc_pa: v[6],
+            tensile_strength_pa: v[7],
+            reference_strain_rate_per_s: v[8],
+            efmin: v[9],
+            smax: v[10],
+            p_crush_pa: v[11],
+            mu_crush: v[12],
+            p_lock_pa: v[13],
+            mu_lock: v[14],
+            d1: v[15],
+            d2: v[16],
+            k1_pa: v[17],
+            k2_pa: v[18],
+            k3_pa: v[19],
+        }
+    }
+}
+
+/// Parameters that cannot describe a material.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum HjcError {
+    #[error("HJC parameter {name} = {value} must be {requirement}")]
+    Invalid {
+        name: &'static str,
+        value: f64,
+        requirement: &'static str,
+    },
+    #[error("the locked curve never reaches P_lock = {p_lock_pa} Pa (K1, K2, K3 give no root)")]
+    NoLockingStrain { p_lock_pa: f64 },
+    #[error(
+        "the crush line has no positive slope: mu_plock = {mu_plock} <= mu_crush = {mu_crush}"
+    )]
+    CrushRegionEmpty { mu_plock: f64, mu_crush: f64 },
+}
+
+/// History of one material point that the pressure curve and damage need.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct HjcState {
+    /// Largest volumetric strain reached, mu_max [-].
+    pub mu_max: f64,
+    /// Damage D in [0, 1].
+    pub damage: f64,
+}
+
+/// A checked HJC material with its derived constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hjc {
+    params: HjcParameters,
+    /// K_e = P_crush / mu_crush.
+    elastic_bulk_modulus_pa: f64,
+    /// Volumetric strain where the crush line meets P_lock (derived).
+    mu_plock: f64,
+}
+
+impl Hjc {
+    /// Checks the parameters and derives K_e and mu_plock.
+    pub fn new(params: HjcParameters) -> Result<Self, HjcError> {
+        let positive = [
+            ("density_kg_m3", params.density_kg_m3),
+            ("shear_modulus_pa", params.shear_modulus_pa),
+            ("fc_pa", params.fc_pa),
+            (
+                "reference_strain_rate_per_s",
+                params.reference_strain_rate_per_s,
+            ),
+            ("smax", params.smax),
+            ("p_crush_pa", params.p_crush_pa),
+            ("mu_crush", params.mu_crush),
+            ("k1_pa", params.k1_pa),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(HjcError::Invalid {
+                    name,
+                    value,
+                    requirement: "finite and positive",
+                });
+            }
+        }
+        let non_negative = [
+            ("a", params.a),
+            ("b", params.b),
+            ("c", params.c),
+            ("n", params.n),
+            ("tensile_strength_pa", params.tensile_strength_pa),
+            ("efmin", params.efmin),
+            ("mu_lock", params.mu_lock),
+            ("d1", params.d1),
+            ("d2", params.d2),
+        ];
+        for (name, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(HjcError::Invalid {
+                    name,
+                    value,
+                    requirement: "finite and non-negative",
+                });
+            }
+        }
+        for (name, value) in [("k2_pa", params.k2_pa), ("k3_pa", params.k3_pa)] {
+            if !value.is_finite() {
+                return Err(HjcError::Invalid {
+                    name,
+                    value,
+                    requirement: "finite",
+                });
+            }
+        }
+        if params.p_lock_pa <= params.p_crush_pa || !params.p_lock_pa.is_finite() {
+            return Err(HjcError::Invalid {
+                name: "p_lock_pa",
+                value: params.p_lock_pa,
+                requirement: "finite and above p_crush_pa",
+            });
+        }
+        let mu_bar_lock =
+            locked_strain_at(&params, params.p_lock_pa).ok_or(HjcError::NoLockingStrain {
+                p_lock_pa: params.p_lock_pa,
+            })?;
+        let mu_plock = params.mu_lock + mu_bar_lock * (1.0 + params.mu_lock);
+        if mu_plock <= params.mu_crush {
+            return Err(HjcError::CrushRegionEmpty {
+                mu_plock,
+                mu_crush: params.mu_crush,
+            });
+        }
+        Ok(Self {
+            params,
+            elastic_bulk_modulus_pa: params.p_crush_pa / params.mu_crush,
+            mu_plock,
+        })
+    }
+
+    pub fn parameters(&self) -> &HjcParameters {
+        &self.params
+    }
+
+    /// K_e = P_crush / mu_crush [Pa].
+    pub fn elastic_bulk_modulus_pa(&self) -> f64 {
+        self.elastic_bulk_modulus_pa
+    }
+
+    /// mu where the crush line reaches P_lock [-] (derived, LS-DYNA reading).
+    pub fn mu_plock(&self) -> f64 {
+        self.mu_plock
+    }
+
+    /// Elastic longitudinal wave speed sqrt((K_e + 4G/3) / rho0) [m/s].
+    pub fn longitudinal_wave_speed_m_s(&self) -> f64 {
+        ((self.elastic_bulk_modulus_pa + 4.0 / 3.0 * self.params.shear_modulus_pa)
+            / self.params.density_kg_m3)
+            .sqrt()
+    }
+
+    /// The loading curve P(mu) [Pa] for mu >= 0 reached for the first time (no unloading).
+    pub fn loading_pressure_pa(&self, mu: f64) -> f64 {
+        let p = &self.params;
+        if mu <= p.mu_crush {
+            self.elastic_bulk_modulus_pa * mu
+        } else if mu <= self.mu_plock {
+            p.p_crush_pa
+                + (p.p_lock_pa - p.p_crush_pa) * (mu - p.mu_crush) / (self.mu_plock - p.mu_crush)
+        } else {
+            locked_pressure(p, self.mu_bar(mu))
+        }
+    }
+
+    fn mu_bar(&self, mu: f64) -> f64 {
+        (mu - self.params.mu_lock) / (1.0 + self.params.mu_lock)
+    }
+
+    /// Pressure [Pa] at volumetric strain mu = rho/rho0 - 1, updating the largest strain reached.
+    /// Below mu_max the point unloads (K_u in the crush region, K1 in mu_bar when locked); the
+    /// result is cut at -T (1 - D).
+    pub fn pressure_pa(&self, mu: f64, state: &mut HjcState) -> f64 {
+        let p = &self.params;
+        let pressure = if mu >= state.mu_max {
+            state.mu_max = mu;
+            self.loading_pressure_pa(mu)
+        } else if state.mu_max <= p.mu_crush {
+            self.elastic_bulk_modulus_pa * mu
+        } else {
+            let peak = self.loading_pressure_pa(state.mu_max);
+            if state.mu_max <= self.mu_plock {
+                let f = (state.mu_max - p.mu_crush) / (self.mu_plock - p.mu_crush);
+                let unloading = (1.0 - f) * self.elastic_bulk_modulus_pa + f * p.k1_pa;
+                peak + unloading * (mu - state.mu_max)
+            } else {
+                peak + p.k1_pa * (self.mu_bar(mu) - self.mu_bar(state.mu_max))
+            }
+        };
+        pressure.max(-self.tensile_cutoff_pa(state.damage))
+    }
+
+    /// Magnitude of the tensile pressure limit T (1 - D) [Pa].
+    pub fn tensile_cutoff_pa(&self, damage: f64) -> f64 {
+        self.params.tensile_strength_pa * (1.0 - damage.clamp(0.0, 1.0))
+    }
+
+    /// Equivalent (von Mises) strength sigma_eq [Pa] at pressure P [Pa], damage D and equivalent
+    /// strain rate [1/s].
+    pub fn strength_pa(&self, pressure_pa: f64, damage: f64, strain_rate_per_s: f64) -> f64 {
+        let p = &self.params;
+        let d = damage.clamp(0.0, 1.0);
+        let p_star = pressure_pa / p.fc_pa;
+        let cohesion = p.a * (1.0 - d);
+        let base = if p_star >= 0.0 {
+            cohesion + p.b * p_star.powf(p.n)
+        } else {
+            let cutoff = self.tensile_cutoff_pa(d) / p.fc_pa;
+            if cutoff > 0.0 {
+                (cohesion * (1.0 + p_star / cutoff)).max(0.0)
+            } else {
+                0.0
+            }
+        };
+        let rate = (strain_rate_per_s / p.reference_strain_rate_per_s).max(1.0);
+        (base * (1.0 + p.c * rate.ln())).min(p.smax) * p.fc_pa
+    }
+
+    /// Plastic strain to fracture max(EFMIN, D1 (P* + T*)^D2) at pressure P [Pa] [-].
+    pub fn fracture_strain(&self, pressure_pa: f64) -> f64 {
+        let p = &self.params;
+        let sum = (pressure_pa + p.tensile_strength_pa) / p.fc_pa;
+        (p.d1 * sum.max(0.0).powf(p.d2)).max(p.efmin)
+    }
+
+    /// Adds the damage of a step with equivalent plastic strain increment `d_eps_p` and plastic
+    /// volumetric strain increment `d_mu_p` (both >= 0) at pressure P [Pa]; D stays in [0, 1].
+    pub fn accumulate_damage(
+        &self,
+        state: &mut HjcState,
+        d_eps_p: f64,
+        d_mu_p: f64,
+        pressure_pa: f64,
+    ) {
+        let increment = (d_eps_p.max(0.0) + d_mu_p.max(0.0)) / self.fracture_strain(pressure_pa);
+        state.damage = (state.damage + increment).clamp(0.0, 1.0);
+    }
+}
+
+fn locked_pressure(p: &HjcParameters, mu_bar: f64) -> f64 {
+    mu_bar * (p.k1_pa + mu_bar * (p.k2_pa + mu_bar * p.k3_pa))
+}
+
+/// The smallest mu_bar > 0 with K1 mu_bar + K2 mu_bar^2 + K3 mu_bar^3 = target, by bracketing
+/// outward from target / K1 and bisection (the cubic may bend back when K2 < 0).
+fn locked_strain_at(p: &HjcParameters, target: f64) -> Option<f64> {
+    let f = |x: f64| locked_pressure(p, x) - target;
+    let step = target / p.k1_pa;
+    let (mut lo, mut hi) = (0.0, step);
+    let mut expansions = 0;
+    while f(hi) < 0.0 {
+        lo = hi;
+        hi += step;
+        expansions += 1;
+        if expansions > 10_000 {
+            return None;
+        }
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seed() -> Hjc {
+        Hjc::new(HjcParameters::default()).expect("seed set is valid")
+    }
+
+    #[test]
+    fn reference_single_point_values() {
+        // ../shared/REFERENCE.md: 37.92 MPa at P = 0, 114.72 MPa at 48 MPa, Smax reached at
+        // 443.4 MPa, K_e = 16 GPa, c_L = 3831 m/s, mu_plock = 0.11055.
+        let m = seed();
+        assert!((m.strength_pa(0.0, 0.0, 1.0) - 37.92e6).abs() < 1e-6);
+        assert!((m.strength_pa(48e6, 0.0, 1.0) - 114.72e6).abs() < 1e-6);
+        let smax_pressure = 48e6 * ((7.0f64 - 0.79) / 1.6).powf(1.0 / 0.61);
+        assert!((smax_pressure - 443.4e6).abs() < 0.05e6);
+        assert!(m.strength_pa(smax_pressure * 0.999, 0.0, 1.0) < 7.0 * 48e6);
+        assert!((m.strength_pa(smax_pressure * 1.5, 0.0, 1.0) - 7.0 * 48e6).abs() < 1e-6);
+        assert!((m.elastic_bulk_modulus_pa() - 16e9).abs() < 1e-3);
+        assert!((m.longitudinal_wave_speed_m_s() - 3831.0).abs() < 0.5);
+        assert!((m.mu_plock() - 0.11055).abs() < 5e-6, "{}", m.mu_plock());
+    }
+
+    #[test]
+    fn loading_curve_is_continuous_at_both_region_boundaries() {
+        let m = seed();
+        let p = m.parameters();
+        for mu in [p.mu_crush, m.mu_plock()] {
+            let below = m.loading_pressure_pa(mu * (1.0 - 1e-12));
+            let above = m.loading_pressure_pa(mu * (1.0 + 1e-12));
+            assert!(
+                (below - above).abs() < 1e-6 * above,
+                "mu = {mu}: {below} vs {above}"
+            );
+        }
+        assert!((m.loading_pressure_pa(m.mu_plock()) - p.p_lock_pa).abs() < 1e-3);
+    }
+
+    #[test]
+    fn unloading_slopes_follow_ku_in_crush_and_k1_when_locked() {
+        let m = seed();
+        let p = *m.parameters();
+        // Crush region: half-way, F = 1/2, K_u = (K_e + K1)/2.
+        let mu_max = 0.5 * (p.mu_crush + m.mu_plock());
+        let mut state = HjcState::default();
+        let peak = m.pressure_pa(mu_max, &mut state);
+        let back = m.pressure_pa(mu_max - 1e-4, &mut state);
+        let k_u = 0.5 * (m.elastic_bulk_modulus_pa() + p.k1_pa);
+        assert!(((peak - back) / 1e-4 - k_u).abs() < 1e-6 * k_u);
+        // Locked region: slope K1 in mu_bar, i.e. K1 / (1 + mu_lock) in mu.
+        let mut locked = HjcState::default();
+        let peak = m.pressure_pa(0.15, &mut locked);
+        let back = m.pressure_pa(0.15 - 1e-4, &mut locked);
+        let k1_in_mu = p.k1_pa / (1.0 + p.mu_lock);
+        assert!(((peak - back) / 1e-4 - k1_in_mu).abs() < 1e-6 * k1_in_mu);
+        // Reloading returns to the peak along the same line.
+        assert!((m.pressure_pa(0.15, &mut locked) - peak).abs() < 1e-3);
+    }
+
+    #[test]
+    fn tension_is_cut_at_t_times_one_minus_damage() {
+        let m = seed();
+        let mut intact = HjcState::default();
+        assert_eq!(m.pressure_pa(-0.01, &mut intact), -4e6);
+        let mut damaged = HjcState {
+            mu_max: 0.0,
+            damage: 0.75,
+        };
+        assert_eq!(m.pressure_pa(-0.01, &mut damaged), -1e6);
+        let mut failed = HjcState {
+            mu_max: 0.0,
+            damage: 1.0,
+        };
+        assert_eq!(m.pressure_pa(-0.01, &mut failed), 0.0);
+        // Strength falls to zero at the cut-off and stays finite beyond it.
+        assert!(m.strength_pa(-4e6, 0.0, 1.0).abs() < 1e-6);
+        assert_eq!(m.strength_pa(-1e9, 0.0, 1.0), 0.0);
+    }
+
+    #[test]
+    fn damage_uses_efmin_and_saturates_at_one() {
+        let m = seed();
+        // At P = -T the fracture strain is EFMIN; at P = fc, D1 (1 + T*)^D2 = 0.04 * 1.0833.
+        assert_eq!(m.fracture_strain(-4e6), 0.01);
+        assert!((m.fracture_strain(48e6) - 0.04 * (1.0 + 4.0 / 48.0)).abs() < 1e-15);
+        let mut state = HjcState::default();
+        m.accumulate_damage(&mut state, 0.005, 0.0, -4e6);
+        assert!((state.damage - 0.5).abs() < 1e-15);
+        m.accumulate_damage(&mut state, 1.0, 1.0, 0.0);
+        assert_eq!(state.damage, 1.0);
+    }
+
+    #[test]
+    fn rate_factor_raises_strength_above_the_reference_rate_only() {
+        let m = seed();
+        let quasi = m.strength_pa(48e6, 0.0, 1.0);
+        assert_eq!(m.strength_pa(48e6, 0.0, 1e-3), quasi);
+        let fast = m.strength_pa(48e6, 0.0, 1e3);
+        assert!((fast / quasi - (1.0 + 0.007 * 1e3f64.ln())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mat111_card_order_puts_c_before_n() {
+        let cards = [
+            2440.0, 14.86e9, 0.79, 1.60, 0.007, 0.61, 48e6, 4e6, 1.0, 0.01, 7.0, 16e6, 0.001,
+            0.80e9, 0.10, 0.04, 1.0, 85e9, -171e9, 208e9,
+        ];
+        assert_eq!(
+            HjcParameters::from_mat111_cards(cards),
+            HjcParameters::default()
+        );
+    }
+
+    #[test]
+    fn invalid_parameters_are_typed_errors() {
+        let bad = HjcParameters {
+            fc_pa: -1.0,
+            ..HjcParameters::default()
+        };
+        assert!(matches!(
+            Hjc::new(bad),
+            Err(HjcError::Invalid { name: "fc_pa", .. })
+        ));
+        let nan = HjcParameters {
+            k2_pa: f64::NAN,
+            ..HjcParameters::default()
+        };
+        assert!(matches!(
+            Hjc::new(nan),
+            Err(HjcError::Invalid { name: "k2_pa", .. })
+        ));
+        let low_lock = HjcParameters {
+            p_lock_pa: 1e6,
+            ..HjcParameters::default()
+        };
+        assert!(Hjc::new(low_lock).is_err());
+    }
+}

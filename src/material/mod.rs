@@ -1,0 +1,3 @@
+//! Solid material models: strength, damage and the solid pressure curves.
+
+pub mod hjc;

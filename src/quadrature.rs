@@ -19,21 +19,16 @@ impl GaussLegendre {
         let nf = n as f64;
         for i in 0..n {
             let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (nf + 0.5)).cos();
-            let mut dp = 1.0;
             // Newton converges quadratically from this guess; 100 is a generous cap.
             for _ in 0..100 {
-                let (p, dpn) = legendre_and_derivative(n, x);
-                dp = dpn;
-                let step = p / dpn;
+                let (p, dp) = legendre_and_derivative(n, x);
+                let step = p / dp;
                 x -= step;
                 if step.abs() < 1e-16 {
                     break;
                 }
             }
-            let (_, dpn) = legendre_and_derivative(n, x);
-            if dpn.is_finite() {
-                dp = dpn;
-            }
+            let (_, dp) = legendre_and_derivative(n, x);
             nodes.push(x);
             weights.push(2.0 / ((1.0 - x * x) * dp * dp));
         }

@@ -17,6 +17,8 @@ use nalgebra::SVector;
 
 /// Gauss points per panel; panels are short enough that P is smooth on each to rounding.
 const POINTS_PER_PANEL: usize = 8;
+/// Gauss points per piece of the projection integral (16 left 3e-11 in the 2-D Wendland C2 transform).
+const PROJECTION_POINTS: usize = 32;
 
 /// The kernel's projection P(x) tabulated at composite Gauss-Legendre nodes on [0, 2h].
 #[derive(Debug, Clone)]
@@ -31,6 +33,7 @@ impl RadialTransform {
     /// about pi, i.e. up to half a period of cos(omega x) per panel.
     pub fn new<K: Kernel, const D: usize>(kernel: &K, h: f64, panels: usize) -> Self {
         let rule = GaussLegendre::new(POINTS_PER_PANEL);
+        let projection_rule = GaussLegendre::new(PROJECTION_POINTS);
         let mut edges = vec![0.0];
         edges.extend(kernel.breakpoints().iter().map(|q| q * h));
         edges.push(SUPPORT_OVER_H * h);
@@ -44,7 +47,8 @@ impl RadialTransform {
                 let lo = piece[0] + width * panel as f64;
                 for (x, weight) in rule.points(lo, lo + width) {
                     nodes.push(x);
-                    weighted_projection.push(2.0 * weight * projection::<K, D>(kernel, h, x));
+                    weighted_projection
+                        .push(2.0 * weight * projection::<K, D>(kernel, h, x, &projection_rule));
                 }
             }
         }
@@ -65,14 +69,13 @@ impl RadialTransform {
 }
 
 /// P(x) for 0 <= x <= 2h, the integral of W over the D - 1 coordinates normal to the first axis.
-fn projection<K: Kernel, const D: usize>(kernel: &K, h: f64, x: f64) -> f64 {
+fn projection<K: Kernel, const D: usize>(kernel: &K, h: f64, x: f64, rule: &GaussLegendre) -> f64 {
     let support = SUPPORT_OVER_H * h;
     let radial = |r: f64| {
         let mut v = SVector::<f64, D>::zeros();
         v[0] = r;
         kernel.w(&v, h)
     };
-    let rule = GaussLegendre::new(32);
     // Pieces of r between x and 2h on which W is one polynomial.
     let mut radii = vec![x];
     radii.extend(

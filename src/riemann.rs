@@ -176,6 +176,45 @@ fn shock<E: FluidEos>(
     Ok((star, speed))
 }
 
+/// A state on the Hugoniot of a fluid at rest: what a shock to `pressure_pa` leaves behind it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HugoniotPoint {
+    pub density_kg_m3: f64,
+    pub energy_j_kg: f64,
+    pub pressure_pa: f64,
+    /// Speed of the shocked fluid, u_p [m/s].
+    pub particle_velocity_m_s: f64,
+    /// Speed of the shock into the fluid at rest, U_s [m/s].
+    pub shock_speed_m_s: f64,
+}
+
+/// The Hugoniot point at `pressure_pa` (above the rest pressure) of the fluid at rest in
+/// (`density_kg_m3`, `energy_j_kg`).
+pub fn hugoniot_point<E: FluidEos>(
+    eos: &E,
+    density_kg_m3: f64,
+    energy_j_kg: f64,
+    pressure_pa: f64,
+) -> Result<HugoniotPoint, RiemannError> {
+    let rest = Primitive {
+        density_kg_m3,
+        velocity_m_s: 0.0,
+        energy_j_kg,
+    };
+    let (outer, _) = sample_of(eos, rest)?;
+    if !(pressure_pa > outer.pressure_pa) {
+        return Err(RiemannError::NoHugoniotState { pressure_pa });
+    }
+    let (star, speed) = shock(eos, outer, pressure_pa, Side::Right)?;
+    Ok(HugoniotPoint {
+        density_kg_m3: star.density_kg_m3,
+        energy_j_kg: star.energy_j_kg,
+        pressure_pa,
+        particle_velocity_m_s: star.velocity_m_s,
+        shock_speed_m_s: speed,
+    })
+}
+
 /// Integrates the isentrope from `outer` down to `pressure` (< p_outer), keeping every node.
 fn rarefaction<E: FluidEos>(
     eos: &E,

@@ -102,6 +102,12 @@ pub fn check(path: &Path) -> anyhow::Result<bool> {
         s.jet_density_kg_m3,
         scene.jet.eos.name()
     );
+    if let Some(fit) = &s.jet_fit {
+        println!(
+            "  fitted Grüneisen set: C = {:.1} m/s, S1 = {:.4}, gamma0 = {:.4}",
+            fit.c_m_s, fit.s1, fit.gamma0
+        );
+    }
     println!(
         "  time step about {:.3e} s, {:.0} steps to {} us",
         s.time_step_s, s.steps, scene.run.end_time_us

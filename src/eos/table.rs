@@ -9,6 +9,10 @@
 //! not tabulated but follows from the interpolated p surface,
 //! c^2 = (dp/drho)_s = (dp/drho)_e + (p / rho^2) (dp/de)_rho,
 //! so p and c stay consistent with each other (tensor-product cubic Hermite interpolation).
+//! In a cell with a two-phase corner the p surface has a kink at the saturation line and its
+//! slope can turn negative, so c there is the bilinear interpolant of the nodes' own speeds
+//! (Wood's frozen mixture speed in the dome, `super::State::w_m_s`): equilibrium pressure with the
+//! frozen sound speed, as homogeneous-equilibrium cavitation models take it.
 //!
 //! The table answers only inside its range and in cells whose four nodes all lie in the fluid's
 //! range of validity; elsewhere it gives a typed error, and the direct solver is the fallback.
@@ -52,6 +56,8 @@ struct Hermite {
 struct Node {
     p: Hermite,
     t: Hermite,
+    /// The equation's sound speed at the node (Wood's in the dome) [m/s].
+    c: f64,
     valid: bool,
     /// Whether fx, fy came from the equation (single phase) rather than differences.
     analytic: bool,
@@ -133,6 +139,7 @@ impl EosTable {
                 node.valid = true;
                 node.p.f = state.p_pa;
                 node.t.f = state.t_k;
+                node.c = state.w_m_s;
                 if state.phase != Phase::TwoPhase {
                     let props = fluid.model.properties(rho, state.t_k);
                     let dt_drho_e =
@@ -267,19 +274,25 @@ impl EosTable {
         }
         let (p, p_x, p_y) = self.interpolate(&corners, u, v, |n| n.p);
         let (t, _, _) = self.interpolate(&corners, u, v, |n| n.t);
-        // c^2 = (dp/drho)_e + p/rho^2 (dp/de)_rho, with d/d ln rho = rho d/drho.
-        let c2 = p_x / rho + p * p_y / (rho * rho);
-        if c2.is_nan() || c2 <= 0.0 {
-            return Err(EosError::NoConvergence {
-                solver: "table sound speed (c^2 <= 0)",
-                input_a: rho,
-                input_b: e,
-            });
-        }
+        let c = if corners.iter().all(|n| n.analytic) {
+            // c^2 = (dp/drho)_e + p/rho^2 (dp/de)_rho, with d/d ln rho = rho d/drho.
+            let c2 = p_x / rho + p * p_y / (rho * rho);
+            if c2.is_nan() || c2 <= 0.0 {
+                return Err(EosError::NoConvergence {
+                    solver: "table sound speed (c^2 <= 0)",
+                    input_a: rho,
+                    input_b: e,
+                });
+            }
+            c2.sqrt()
+        } else {
+            let [c00, c10, c01, c11] = corners.map(|n| n.c);
+            (1.0 - v) * ((1.0 - u) * c00 + u * c10) + v * ((1.0 - u) * c01 + u * c11)
+        };
         Ok(TableState {
             p_pa: p,
             t_k: t,
-            c_m_s: c2.sqrt(),
+            c_m_s: c,
         })
     }
 
@@ -387,6 +400,33 @@ mod tests {
             assert!(c_error < 1e-5, "{rho} {e}: {c_error}");
             assert!(((t.t_k - direct.t_k) / direct.t_k).abs() < 1e-8);
         }
+    }
+
+    #[test]
+    fn in_the_dome_the_sound_speed_is_the_nodes_wood_speed() {
+        // Liquid CO2 of a jet's exit (842 kg/m^3, 295 K) expanded into the dome, where the
+        // bicubic p surface's slope is not a sound speed: c is the nodes' Wood speed,
+        // interpolated bilinearly (error ~ the change of c over a cell, a few per cent at 65^2).
+        let exit = CO2.state_tp(295.0, 10e6).expect("exit");
+        let table = EosTable::build(
+            &CO2,
+            TableRange {
+                rho_min_kg_m3: 0.5 * exit.rho_kg_m3,
+                rho_max_kg_m3: 1.6 * exit.rho_kg_m3,
+                e_min_j_kg: exit.e_j_kg - 50e3,
+                e_max_j_kg: exit.e_j_kg + 200e3,
+                n_rho: 65,
+                n_e: 65,
+            },
+        )
+        .expect("table");
+        let (rho, e) = (0.8 * exit.rho_kg_m3, exit.e_j_kg);
+        let direct = CO2.state_rho_e(rho, e, None).expect("direct");
+        assert_eq!(direct.phase, Phase::TwoPhase);
+        let t = table.lookup(rho, e).expect("lookup in the dome");
+        assert!(t.c_m_s > 0.0);
+        assert!(((t.c_m_s - direct.w_m_s) / direct.w_m_s).abs() < 0.05, "{} vs {}", t.c_m_s, direct.w_m_s);
+        assert!(((t.p_pa - direct.p_pa) / direct.p_pa).abs() < 1e-3);
     }
 
     #[test]

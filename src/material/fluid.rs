@@ -74,6 +74,25 @@ pub fn check_fluid_input(density_kg_m3: f64, energy_j_kg: f64) -> Result<(), Flu
     Ok(())
 }
 
+/// A fluid measured from an ambient pressure: p - p_ambient, the pressure SPH sees, whose free
+/// surfaces carry zero (a jet leaving its nozzle at the outlet pressure keeps its size); the
+/// sound speed is the fluid's own.
+#[derive(Debug, Clone)]
+pub struct GaugePressure<E> {
+    pub eos: E,
+    pub ambient_pa: f64,
+}
+
+impl<E: FluidEos> FluidEos for GaugePressure<E> {
+    fn state(&self, density_kg_m3: f64, energy_j_kg: f64) -> Result<FluidState, FluidStateError> {
+        let state = self.eos.state(density_kg_m3, energy_j_kg)?;
+        Ok(FluidState {
+            pressure_pa: state.pressure_pa - self.ambient_pa,
+            ..state
+        })
+    }
+}
+
 impl<T: AnalyticEos> FluidEos for T {
     fn state(&self, density_kg_m3: f64, energy_j_kg: f64) -> Result<FluidState, FluidStateError> {
         check_fluid_input(density_kg_m3, energy_j_kg)?;
@@ -90,5 +109,25 @@ impl<T: AnalyticEos> FluidEos for T {
             pressure_pa: p,
             sound_speed_m_s: c_squared.sqrt(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::ideal_gas::IdealGas;
+
+    #[test]
+    fn gauge_pressure_subtracts_the_ambient_and_keeps_the_sound_speed() {
+        let gas = IdealGas::new(1.4).unwrap();
+        let absolute = gas.state(1.2, 2.5e5).unwrap();
+        let gauge = GaugePressure {
+            eos: gas,
+            ambient_pa: 1e5,
+        }
+        .state(1.2, 2.5e5)
+        .unwrap();
+        assert_eq!(gauge.pressure_pa, absolute.pressure_pa - 1e5);
+        assert_eq!(gauge.sound_speed_m_s, absolute.sound_speed_m_s);
     }
 }

@@ -4,6 +4,7 @@
 pub mod elastic;
 pub mod fluid;
 pub mod gruneisen;
+pub mod gruneisen_fit;
 pub mod hjc;
 pub mod ideal_gas;
 pub mod plasticity;

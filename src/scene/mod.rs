@@ -12,17 +12,21 @@
 //! domain are removed (their energy is booked as outflow).
 //!
 //! In 3-D the scene is a quarter: symmetry planes x = 0 and y = 0, the jet a quarter cylinder.
-//!
-//! Not yet here (issue 7): the `gruneisen-fitted` and `tabulated` jet EOS.
+//! The jet's EOS choices are in [`jet`].
+
+pub mod jet;
+
+pub use jet::{JetFluid, JetInflow};
 
 use crate::eos::FluidKind;
 use crate::kernel::KernelKind;
-use crate::material::gruneisen::{Gruneisen, GruneisenParameters};
+use crate::material::gruneisen::GruneisenParameters;
 use crate::material::hjc::{Hjc, HjcParameters};
 use crate::nozzle::{Bore, Formulation, Friction, Inlet, Nozzle, NozzleFlow};
 use crate::sph::boundary::{MirrorKind, MirrorPlane, NonReflecting};
-use crate::sph::model::{FluidModel, MaterialModel, SolidModel};
+use crate::sph::model::{MaterialModel, SolidModel};
 use crate::sph::particles::Particles;
+use jet::INLET_ROWS;
 use crate::sph::solver::{Simulation, SphSettings};
 use nalgebra::SVector;
 use serde::Deserialize;
@@ -267,6 +271,8 @@ pub struct SceneSummary {
     pub memory_bytes: f64,
     pub jet_velocity_m_s: f64,
     pub jet_density_kg_m3: f64,
+    /// The fitted set, for `gruneisen-fitted`.
+    pub jet_fit: Option<GruneisenParameters>,
     pub jet_choked: bool,
     /// CFL estimate from the fastest signal (rock c_L or jet c + u) [s].
     pub time_step_s: f64,
@@ -356,14 +362,7 @@ impl Scene {
                 reason: "must be below the jet radius (the jet needs particles across it)",
             });
         }
-        match self.jet.eos {
-            JetEos::SeedTable1 | JetEos::GruneisenWater => Ok(()),
-            other => Err(SceneError::Unsupported {
-                key: "jet.eos",
-                value: other.name().into(),
-                reason: "the SPH jet runs seed-table1 or gruneisen-water so far",
-            }),
-        }
+        Ok(())
     }
 
     fn inside_rock(&self, probe: &Probe) -> bool {
@@ -382,12 +381,9 @@ impl Scene {
         }
     }
 
-    fn jet_eos(&self) -> Result<Gruneisen, SceneError> {
-        let params = match self.jet.eos {
-            JetEos::GruneisenWater => GruneisenParameters::water_ls_dyna(),
-            _ => seed_table1(),
-        };
-        Gruneisen::new(params).map_err(|e| SceneError::Build(e.to_string()))
+    /// The jet's fluid from the nozzle's exit state.
+    pub fn jet_fluid(&self, flow: &NozzleFlow) -> Result<JetFluid, SceneError> {
+        JetFluid::new(self.jet.eos, self.jet.fluid, flow)
     }
 
     /// The nozzle's exit state for the jet.
@@ -450,9 +446,8 @@ impl Scene {
             });
         }
         let hjc = Hjc::new(self.rock.hjc).map_err(|e| SceneError::Build(e.to_string()))?;
-        let eos = self.jet_eos()?;
-        let jet_c = eos.parameters().c_m_s;
-        let signal = hjc.longitudinal_wave_speed_m_s().max(jet_c + u);
+        let fluid = self.jet_fluid(&flow)?;
+        let signal = hjc.longitudinal_wave_speed_m_s().max(fluid.sound_speed_m_s + u);
         let h = self.numerics.smoothing_factor * self.run.spacing_mm * 1e-3;
         let dt = 0.3 * h / (signal * (1.0 + 0.6 * self.numerics.viscosity_alpha));
         Ok(SceneSummary {
@@ -460,7 +455,8 @@ impl Scene {
             jet_particles: jet,
             memory_bytes: memory,
             jet_velocity_m_s: u,
-            jet_density_kg_m3: eos.parameters().reference_density_kg_m3,
+            jet_density_kg_m3: fluid.density_kg_m3,
+            jet_fit: fluid.fit.map(|fit| fit.parameters),
             jet_choked: flow.choked,
             time_step_s: dt,
             steps: self.run.end_time_us * 1e-6 / dt,
@@ -486,9 +482,8 @@ impl Scene {
         let u = flow.exit.u_m_s;
         let dx = self.run.spacing_mm * 1e-3;
         let hjc = Hjc::new(self.rock.hjc).map_err(|e| SceneError::Build(e.to_string()))?;
-        let eos = self.jet_eos()?;
+        let jet = self.jet_fluid(&flow)?;
         let rho_rock = self.rock.hjc.density_kg_m3;
-        let rho_jet = eos.parameters().reference_density_kg_m3;
         let volume = dx.powi(D as i32);
         let half_width = 0.5 * self.rock.width_mm * 1e-3;
         let depth = self.rock.depth_mm * 1e-3;
@@ -519,14 +514,15 @@ impl Scene {
             spacing_m: dx,
             inlet_y_m: self.jet.standoff_mm * 1e-3 + INLET_ROWS as f64 * dx,
             velocity_m_s: u,
-            density_kg_m3: rho_jet,
+            density_kg_m3: jet.density_kg_m3,
+            energy_j_kg: jet.energy_j_kg,
             rows_added: 0,
         };
         for j in 0..INLET_ROWS {
             p.extend(&inflow.row(self.jet.standoff_mm * 1e-3 + (j as f64 + 0.5) * dx));
         }
         let materials: Vec<Box<dyn MaterialModel<D>>> =
-            vec![Box::new(SolidModel::new(hjc)), Box::new(FluidModel { eos })];
+            vec![Box::new(SolidModel::new(hjc)), jet.material()];
         let n = &self.numerics;
         let settings = SphSettings {
             kernel: n.kernel,
@@ -591,56 +587,6 @@ fn lattice<const D: usize>(n: usize, dx: f64) -> Vec<SVector<f64, D>> {
             x
         })
         .collect()
-}
-
-/// Rows of jet laid out at the start, below the inlet plane.
-const INLET_ROWS: usize = 4;
-
-/// The jet's inflow: rows of particles entering through the inlet plane at the jet's speed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct JetInflow<const D: usize = 2> {
-    /// Lateral positions of one row's particles (last coordinate 0).
-    pub row_offsets_m: Vec<SVector<f64, D>>,
-    pub spacing_m: f64,
-    /// Height of the inlet plane above the rock surface [m].
-    pub inlet_y_m: f64,
-    pub velocity_m_s: f64,
-    pub density_kg_m3: f64,
-    /// Rows added since the start.
-    pub rows_added: usize,
-}
-
-impl<const D: usize> JetInflow<D> {
-    /// One row of jet particles at height y.
-    fn row(&self, y_m: f64) -> Particles<D> {
-        let mut row = Particles::default();
-        let mut velocity = SVector::<f64, D>::zeros();
-        velocity[D - 1] = -self.velocity_m_s;
-        let mass = self.density_kg_m3 * self.spacing_m.powi(D as i32);
-        for offset in &self.row_offsets_m {
-            let mut x = *offset;
-            x[D - 1] = y_m;
-            row.push(x, velocity, mass, self.density_kg_m3, 0.0, JET);
-        }
-        row
-    }
-
-    /// The rows due by time t: row k enters when the rows before it have moved k spacings, at
-    /// the height where the uniform jet has carried it since then.
-    pub fn rows_due(&mut self, time_s: f64) -> Particles<D> {
-        let mut due = Particles::default();
-        let dx = self.spacing_m;
-        loop {
-            let k = self.rows_added + 1;
-            let entry_time = k as f64 * dx / self.velocity_m_s;
-            if entry_time > time_s {
-                return due;
-            }
-            let y = self.inlet_y_m - 0.5 * dx - self.velocity_m_s * (time_s - entry_time);
-            due.extend(&self.row(y));
-            self.rows_added = k;
-        }
-    }
 }
 
 /// The seed's cumulative failure count and the pit it leaves, by a written rule: a rock particle

@@ -1,0 +1,173 @@
+//! The jet of a scene: the fluid's EOS in the SPH run and the inflow that feeds it.
+//!
+//! Each `jet.eos` choice fixes the density and energy of the particles entering and the EOS that
+//! answers them:
+//! - `seed-table1`, `gruneisen-water`: a printed Grüneisen set at its reference density with
+//!   e = 0 (the seed's choice: the jet enters at rho0 and zero pressure);
+//! - `gruneisen-fitted`: the set fitted to the real fluid's Hugoniot at the nozzle's exit state
+//!   (`crate::material::gruneisen_fit`), at the exit density, e measured from the exit's;
+//! - `tabulated`: the real fluid's (rho, e) table (`crate::eos::table`) at the exit state,
+//!   with the pressure measured from the outlet pressure (`GaugePressure`), so that the jet leaves
+//!   the nozzle at zero SPH pressure as in the Grüneisen choices.
+
+use super::{JetEos, SceneError, JET};
+use crate::eos::table::{EosTable, TableRange};
+use crate::eos::FluidKind;
+use crate::material::fluid::GaugePressure;
+use crate::material::gruneisen::{Gruneisen, GruneisenParameters};
+use crate::material::gruneisen_fit::{fit_hugoniot, HugoniotFit};
+use crate::material::real_fluid::RealFluid;
+use crate::nozzle::NozzleFlow;
+use crate::sph::model::{FluidModel, MaterialModel};
+use crate::sph::particles::Particles;
+use nalgebra::SVector;
+
+/// Hugoniot points of the `gruneisen-fitted` set.
+const FIT_POINTS: usize = 16;
+/// Nodes of the `tabulated` jet's table in e (twice as many in ln rho, which spans 32x): the
+/// bicubic table's p error is 3.6e-8 at 129^2 nodes over the jet states (`eos-table` case).
+const TABLE_NODES: usize = 129;
+
+/// The jet fluid's EOS as the SPH run uses it.
+#[derive(Debug, Clone)]
+enum JetEosModel {
+    Gruneisen(Gruneisen),
+    Table(GaugePressure<RealFluid<EosTable>>),
+}
+
+/// The jet's fluid: its EOS and the state its particles enter with.
+#[derive(Debug, Clone)]
+pub struct JetFluid {
+    model: JetEosModel,
+    pub density_kg_m3: f64,
+    pub energy_j_kg: f64,
+    /// Sound speed of the entering jet [m/s].
+    pub sound_speed_m_s: f64,
+    /// The fit, for `gruneisen-fitted`.
+    pub fit: Option<HugoniotFit>,
+}
+
+impl JetFluid {
+    /// The jet fluid for `choice`, from the nozzle's exit state `flow`.
+    pub fn new(choice: JetEos, fluid: FluidKind, flow: &NozzleFlow) -> Result<Self, SceneError> {
+        let build = |e: String| SceneError::Build(format!("jet EOS {}: {e}", choice.name()));
+        let printed = |params: GruneisenParameters| -> Result<Self, SceneError> {
+            let eos = Gruneisen::new(params).map_err(|e| build(e.to_string()))?;
+            Ok(Self {
+                model: JetEosModel::Gruneisen(eos),
+                density_kg_m3: params.reference_density_kg_m3,
+                energy_j_kg: 0.0,
+                sound_speed_m_s: params.c_m_s,
+                fit: None,
+            })
+        };
+        let exit = &flow.exit.state;
+        let exit_energy_j_kg = exit.h_j_kg - exit.p_pa / exit.rho_kg_m3;
+        match choice {
+            JetEos::SeedTable1 => printed(super::seed_table1()),
+            JetEos::GruneisenWater => printed(GruneisenParameters::water_ls_dyna()),
+            JetEos::GruneisenFitted => {
+                let real = RealFluid::direct(fluid);
+                let fit = fit_hugoniot(
+                    &real,
+                    exit.rho_kg_m3,
+                    exit_energy_j_kg,
+                    flow.exit.u_m_s,
+                    FIT_POINTS,
+                )
+                .map_err(|e| build(e.to_string()))?;
+                let mut jet = printed(fit.parameters)?;
+                jet.sound_speed_m_s = exit.c_m_s;
+                jet.fit = Some(fit);
+                Ok(jet)
+            }
+            JetEos::Tabulated => {
+                // Density from 1/20 of the exit's (the splash cavitates and flashes: liquid CO2
+                // that leaves at 295 K boils below ~6 MPa and expands into the dome) to 1.6
+                // times it (above the rigid-wall stop of the jets here); energy from 50 kJ/kg below
+                // the exit's to 200 kJ/kg above it (room for shock and artificial-viscosity heat).
+                let range = TableRange {
+                    rho_min_kg_m3: 0.05 * exit.rho_kg_m3,
+                    rho_max_kg_m3: 1.6 * exit.rho_kg_m3,
+                    e_min_j_kg: exit_energy_j_kg - 50e3,
+                    e_max_j_kg: exit_energy_j_kg + 200e3,
+                    n_rho: 2 * TABLE_NODES,
+                    n_e: TABLE_NODES,
+                };
+                let table =
+                    EosTable::build(fluid.fluid(), range).map_err(|e| build(e.to_string()))?;
+                Ok(Self {
+                    model: JetEosModel::Table(GaugePressure {
+                        eos: RealFluid::tabulated(fluid, table),
+                        ambient_pa: flow.exit.state.p_pa,
+                    }),
+                    density_kg_m3: exit.rho_kg_m3,
+                    energy_j_kg: exit_energy_j_kg,
+                    sound_speed_m_s: exit.c_m_s,
+                    fit: None,
+                })
+            }
+        }
+    }
+
+    /// The SPH material of the jet.
+    pub fn material<const D: usize>(&self) -> Box<dyn MaterialModel<D>> {
+        match &self.model {
+            JetEosModel::Gruneisen(eos) => Box::new(FluidModel { eos: *eos }),
+            JetEosModel::Table(eos) => Box::new(FluidModel { eos: eos.clone() }),
+        }
+    }
+}
+
+/// Rows of jet laid out at the start, below the inlet plane.
+pub(super) const INLET_ROWS: usize = 4;
+
+/// The jet's inflow: rows of particles entering through the inlet plane at the jet's speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JetInflow<const D: usize = 2> {
+    /// Lateral positions of one row's particles (last coordinate 0).
+    pub row_offsets_m: Vec<SVector<f64, D>>,
+    pub spacing_m: f64,
+    /// Height of the inlet plane above the rock surface [m].
+    pub inlet_y_m: f64,
+    pub velocity_m_s: f64,
+    pub density_kg_m3: f64,
+    /// Specific internal energy the EOS expects for the jet state [J/kg].
+    pub energy_j_kg: f64,
+    /// Rows added since the start.
+    pub rows_added: usize,
+}
+
+impl<const D: usize> JetInflow<D> {
+    /// One row of jet particles at height y.
+    pub(super) fn row(&self, y_m: f64) -> Particles<D> {
+        let mut row = Particles::default();
+        let mut velocity = SVector::<f64, D>::zeros();
+        velocity[D - 1] = -self.velocity_m_s;
+        let mass = self.density_kg_m3 * self.spacing_m.powi(D as i32);
+        for offset in &self.row_offsets_m {
+            let mut x = *offset;
+            x[D - 1] = y_m;
+            row.push(x, velocity, mass, self.density_kg_m3, self.energy_j_kg, JET);
+        }
+        row
+    }
+
+    /// The rows due by time t: row k enters when the rows before it have moved k spacings, at
+    /// the height where the uniform jet has carried it since then.
+    pub fn rows_due(&mut self, time_s: f64) -> Particles<D> {
+        let mut due = Particles::default();
+        let dx = self.spacing_m;
+        loop {
+            let k = self.rows_added + 1;
+            let entry_time = k as f64 * dx / self.velocity_m_s;
+            if entry_time > time_s {
+                return due;
+            }
+            let y = self.inlet_y_m - 0.5 * dx - self.velocity_m_s * (time_s - entry_time);
+            due.extend(&self.row(y));
+            self.rows_added = k;
+        }
+    }
+}
+

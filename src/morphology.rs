@@ -1,20 +1,40 @@
 //! Morphology of the broken rock, for the seed's claims (its sections 4.1 and 4.3): the pit
-//! profile, its W or V shape, and the three stages of the failure count.
+//! profile, its W or V shape, its size, the azimuthal modes of the crater rim (3-D) and the three
+//! stages of the failure count.
 //!
-//! - Pit profile: depth(r) is the largest depth below the original surface of the failed rock
-//!   points in each radial bin (every failed point counts, including cracks that reach the
-//!   surface; a bin without one has depth 0).
+//! - Pit profile (the intact-surface rule): the pit is the rock that can be washed out, the
+//!   material above the first intact point. Rock points are binned by their distance r from the
+//!   jet axis in bins of the particle spacing dx. In a bin with an intact point, depth(r) =
+//!   max(0, d_intact - dx/2) with d_intact the depth of the shallowest intact point (lattice rows
+//!   sit at (j + 1/2) dx, so an undamaged block reads 0 and a failed top layer of n rows reads
+//!   n dx); cracks and spall below intact rock do not count. In a bin whose points have all
+//!   failed, depth(r) = the deepest failed point's depth + dx/2. A bin without points (its
+//!   material has left as debris) takes the deeper of the nearest non-empty bins on either side
+//!   (a lower bound on a washed-out column); empty bins from the axis outward take the first
+//!   non-empty bin's value (the axis is a mirror line), and empty bins beyond the outermost
+//!   non-empty bin (outside the block) read 0.
 //! - W-index: the largest depth off the axis (r >= 2 bins) over the depth of the axis bins
 //!   (r < 2 bins). A pit is W-shaped when the index is at least [`W_THRESHOLD`] (the flanks reach
 //!   20 % deeper than the centre) and V-shaped when at most [`V_THRESHOLD`] (the axis is within 5 %
 //!   of the deepest point); between the two the shape is undecided. The thresholds are fixed here,
 //!   before any jet result.
+//! - Pit size: both the 2-D cross-section area (the plane through the axis, both halves, per unit
+//!   thickness: 2 sum depth dr) and the axisymmetric 3-D volume (sum depth 2 pi r dr) are given;
+//!   the caller reads the one of its dimension.
+//! - Rim modes (3-D): the rim radius R(theta) in each angular sector is the largest distance from
+//!   the axis of the surface pit points in it (0 for an empty sector); its discrete Fourier
+//!   transform over the full circle gives the relative amplitude A_k = 2 |c_k| / c_0 of mode k, so
+//!   R = c_0 (1 + A_k cos(k (theta - phi_k))) for a single mode. A quarter domain (mirror planes
+//!   x = 0 and y = 0) is extended to the full circle by the two mirrors, which makes R symmetric
+//!   under theta -> -theta and theta -> pi - theta: only even modes k = 2m survive there, and a
+//!   five-petal ('plum blossom') rim needs the full domain.
 //! - Three stages: a continuous piecewise-linear least-squares fit with two break times
 //!   (hinge basis 1, t, (t - t1)+, (t - t2)+; every pair of interior sample times tried), with
 //!   the range of each break time over which the profiled residual stays within one standard
 //!   error of the minimum (delta chi^2 = 1 with sigma^2 = SSE_min / (n - 4)).
 
 use nalgebra::{Matrix4, Vector4};
+use std::f64::consts::{FRAC_PI_2, PI};
 
 /// W-index at or above which a pit is W-shaped.
 pub const W_THRESHOLD: f64 = 1.2;
@@ -27,41 +47,95 @@ pub enum PitShape {
     W,
     V,
     Undecided,
-    /// No failed rock.
+    /// No pit (the profile is 0 everywhere).
     NoPit,
 }
 
-/// depth(r) on bins of `bin_m` from the axis, from failed points given as (r, depth) [m].
-pub fn pit_profile(failed: &[(f64, f64)], bin_m: f64, radius_m: f64) -> Vec<(f64, f64)> {
+/// One rock point for [`pit_profile`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RockPoint {
+    /// Distance from the jet axis (>= 0) [m].
+    pub r_m: f64,
+    /// Depth below the original surface, positive down [m].
+    pub depth_m: f64,
+    /// Whether the point has failed (damage reached 1).
+    pub failed: bool,
+}
+
+/// depth(r) [m] by the intact-surface rule (module doc), as (bin centre r [m], depth [m]) on
+/// `ceil(radius_m / bin_m)` bins of `bin_m` [m] (the particle spacing) from the axis; points at
+/// r >= `radius_m` [m], at r < 0 or with a non-finite value are skipped. A `bin_m` or `radius_m`
+/// that is not finite and positive gives an empty profile.
+pub fn pit_profile(points: &[RockPoint], bin_m: f64, radius_m: f64) -> Vec<(f64, f64)> {
+    if !(bin_m.is_finite() && bin_m > 0.0 && radius_m.is_finite() && radius_m > 0.0) {
+        return Vec::new();
+    }
     let bins = (radius_m / bin_m).ceil().max(1.0) as usize;
-    let mut depth = vec![0.0f64; bins];
-    for &(r, d) in failed {
-        if r.is_finite() && d.is_finite() && r >= 0.0 {
-            let k = ((r / bin_m) as usize).min(bins - 1);
-            depth[k] = depth[k].max(d);
+    // Per bin: the shallowest intact depth and the deepest failed depth.
+    let mut intact = vec![f64::INFINITY; bins];
+    let mut failed = vec![f64::NEG_INFINITY; bins];
+    for p in points {
+        if !(p.r_m.is_finite() && p.depth_m.is_finite()) || p.r_m < 0.0 || p.r_m >= radius_m {
+            continue;
+        }
+        let k = ((p.r_m / bin_m) as usize).min(bins - 1);
+        if p.failed {
+            failed[k] = failed[k].max(p.depth_m);
+        } else {
+            intact[k] = intact[k].min(p.depth_m);
         }
     }
+    let measured: Vec<Option<f64>> = intact
+        .iter()
+        .zip(&failed)
+        .map(|(&i, &f)| {
+            if i.is_finite() {
+                Some((i - 0.5 * bin_m).max(0.0))
+            } else if f.is_finite() {
+                Some((f + 0.5 * bin_m).max(0.0))
+            } else {
+                None
+            }
+        })
+        .collect();
+    let last = measured.iter().rposition(Option::is_some);
+    let depth = (0..bins).map(|k| match measured[k] {
+        Some(d) => d,
+        None if last.is_none_or(|l| k > l) => 0.0,
+        None => {
+            let inner = measured[..k].iter().rev().find_map(|&d| d);
+            let outer = measured[k + 1..].iter().find_map(|&d| d);
+            inner.unwrap_or(0.0).max(outer.unwrap_or(0.0))
+        }
+    });
     depth
-        .into_iter()
         .enumerate()
         .map(|(k, d)| ((k as f64 + 0.5) * bin_m, d))
         .collect()
 }
 
-/// Depth, widths and shape of a pit profile.
+/// Depth, widths, size and shape of a pit profile.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PitMeasures {
+    /// Largest depth [m].
     pub depth_max_m: f64,
+    /// Largest depth of the two axis bins [m].
     pub depth_on_axis_m: f64,
     /// Full width (both sides of the axis) where the profile is deeper than zero [m].
     pub width_surface_m: f64,
     /// Full width where the profile is at least half the largest depth [m].
     pub width_half_depth_m: f64,
+    /// 2-D: the pit's area in the plane through the axis, both halves, 2 sum depth bin [m^2] (per
+    /// unit thickness).
+    pub area_2d_m2: f64,
+    /// 3-D: the axisymmetric pit volume, sum depth 2 pi r bin with r the bin centre [m^3] (exact
+    /// for a depth constant over each annulus).
+    pub volume_axisymmetric_m3: f64,
     pub w_index: f64,
     pub shape: PitShape,
 }
 
-/// Measures a profile from [`pit_profile`].
+/// Measures a profile from [`pit_profile`] with bins of `bin_m` [m].
 pub fn measure_pit(profile: &[(f64, f64)], bin_m: f64) -> PitMeasures {
     let depth_max = profile.iter().map(|p| p.1).fold(0.0, f64::max);
     let on_axis = profile.iter().take(2).map(|p| p.1).fold(0.0, f64::max);
@@ -92,9 +166,128 @@ pub fn measure_pit(profile: &[(f64, f64)], bin_m: f64) -> PitMeasures {
         depth_on_axis_m: on_axis,
         width_surface_m: 2.0 * outer(0.0),
         width_half_depth_m: 2.0 * outer(0.5 * depth_max),
+        area_2d_m2: 2.0 * profile.iter().map(|p| p.1 * bin_m).sum::<f64>(),
+        volume_axisymmetric_m3: profile.iter().map(|p| p.1 * 2.0 * PI * p.0 * bin_m).sum(),
         w_index,
         shape,
     }
+}
+
+/// Azimuthal modes of a crater rim, from [`rim_modes`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RimModes {
+    /// Rim radius R in each sector of the span given (the quarter or the full circle), sector i
+    /// centred on theta = (i + 1/2) span / sectors from the x axis; 0 for an empty sector [m].
+    pub sector_radius_m: Vec<f64>,
+    /// Mean of R over the full circle (c_0) [m].
+    pub mean_radius_m: f64,
+    /// Relative amplitude A_k = 2 |c_k| / c_0 of full-circle mode k, at index k - 1, for
+    /// k = 1..=max_mode [1].
+    pub amplitudes: Vec<f64>,
+    /// The mode with the largest amplitude (the lowest on a tie); `None` when max_mode is 0.
+    pub dominant_mode: Option<usize>,
+}
+
+/// Why no rim modes exist.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum RimError {
+    #[error("no surface pit point with finite coordinates")]
+    NoPoints,
+    #[error("the rim needs at least one sector")]
+    NoSectors,
+    #[error("mode {max_mode} is not resolved by {sectors_full_circle} sectors over the full circle (at most {limit})")]
+    ModeNotResolved {
+        max_mode: usize,
+        sectors_full_circle: usize,
+        limit: usize,
+    },
+    #[error("the rim's mean radius is 0")]
+    ZeroRadius,
+}
+
+/// Azimuthal modes of the crater rim from the surface-plane positions (x, y) [m] of the pit
+/// points in the top layer (the jet axis at the origin), on `sectors` equal sectors of the
+/// quarter [0, pi/2] (`quarter`; points elsewhere are folded into it by the mirrors, |x| and |y|)
+/// or of the full circle [0, 2 pi). A quarter's R is extended to the full circle (4 `sectors`) by
+/// the mirrors x = 0 and y = 0, so its odd modes are 0. Modes up to `max_mode` must satisfy
+/// 2 max_mode < the number of full-circle sectors (no aliasing). Points with a non-finite
+/// coordinate are skipped.
+pub fn rim_modes(
+    surface_pit_xy: &[(f64, f64)],
+    sectors: usize,
+    quarter: bool,
+    max_mode: usize,
+) -> Result<RimModes, RimError> {
+    if sectors == 0 {
+        return Err(RimError::NoSectors);
+    }
+    let full_sectors = if quarter {
+        sectors.saturating_mul(4)
+    } else {
+        sectors
+    };
+    if max_mode.saturating_mul(2) >= full_sectors {
+        return Err(RimError::ModeNotResolved {
+            max_mode,
+            sectors_full_circle: full_sectors,
+            limit: (full_sectors - 1) / 2,
+        });
+    }
+    let span = if quarter { FRAC_PI_2 } else { 2.0 * PI };
+    let mut radius = vec![0.0f64; sectors];
+    let mut any = false;
+    for &(x, y) in surface_pit_xy {
+        if !(x.is_finite() && y.is_finite()) {
+            continue;
+        }
+        any = true;
+        let (x, y) = if quarter { (x.abs(), y.abs()) } else { (x, y) };
+        let theta = y.atan2(x).rem_euclid(2.0 * PI);
+        let k = ((theta / span * sectors as f64) as usize).min(sectors - 1);
+        radius[k] = radius[k].max(x.hypot(y));
+    }
+    if !any {
+        return Err(RimError::NoPoints);
+    }
+    // Full circle: the quarter, its mirror across x = 0 (theta -> pi - theta), then the half
+    // turned by pi (the two mirrors together).
+    let full: Vec<f64> = if quarter {
+        let mirrored: Vec<f64> = radius.iter().rev().copied().collect();
+        [&radius[..], &mirrored[..], &radius[..], &mirrored[..]].concat()
+    } else {
+        radius.clone()
+    };
+    let n = full.len() as f64;
+    let mean = full.iter().sum::<f64>() / n;
+    if mean <= 0.0 {
+        return Err(RimError::ZeroRadius);
+    }
+    let amplitudes: Vec<f64> = (1..=max_mode)
+        .map(|k| {
+            let (re, im) = full
+                .iter()
+                .enumerate()
+                .fold((0.0, 0.0), |(re, im), (i, &r)| {
+                    let phase = k as f64 * (i as f64 + 0.5) * 2.0 * PI / n;
+                    (re + r * phase.cos(), im - r * phase.sin())
+                });
+            2.0 * re.hypot(im) / n / mean
+        })
+        .collect();
+    let dominant_mode = amplitudes
+        .iter()
+        .enumerate()
+        .fold(None, |best: Option<(usize, f64)>, (i, &a)| match best {
+            Some((_, b)) if b >= a => best,
+            _ => Some((i + 1, a)),
+        })
+        .map(|(k, _)| k);
+    Ok(RimModes {
+        sector_radius_m: radius,
+        mean_radius_m: mean,
+        amplitudes,
+        dominant_mode,
+    })
 }
 
 /// A three-stage fit.
@@ -183,28 +376,298 @@ pub fn three_stage_fit(t: &[f64], y: &[f64]) -> Result<StageFit, FitError> {
 mod tests {
     use super::*;
 
+    /// A 2-D lattice block, columns i at r = (i + 1/2) dx and rows j at depth (j + 1/2) dx, with
+    /// the points `keep` keeps, failed where `failed` says.
+    fn lattice(
+        columns: usize,
+        rows: usize,
+        dx: f64,
+        keep: impl Fn(usize, usize) -> bool,
+        failed: impl Fn(usize, usize) -> bool,
+    ) -> Vec<RockPoint> {
+        let mut points = Vec::new();
+        for i in 0..columns {
+            for j in 0..rows {
+                if keep(i, j) {
+                    points.push(RockPoint {
+                        r_m: (i as f64 + 0.5) * dx,
+                        depth_m: (j as f64 + 0.5) * dx,
+                        failed: failed(i, j),
+                    });
+                }
+            }
+        }
+        points
+    }
+
+    fn depths(profile: &[(f64, f64)]) -> Vec<f64> {
+        profile.iter().map(|p| p.1).collect()
+    }
+
+    fn assert_depths(got: &[f64], want: &[f64], dx: f64) {
+        assert_eq!(got.len(), want.len());
+        for (k, (g, w)) in got.iter().zip(want).enumerate() {
+            assert!((g - w * dx).abs() < 1e-12 * dx, "bin {k}: {g} vs {w} dx");
+        }
+    }
+
+    #[test]
+    fn an_undamaged_block_has_no_pit() {
+        let dx = 0.5e-3;
+        let block = lattice(30, 60, dx, |_, _| true, |_, _| false);
+        let profile = pit_profile(&block, dx, 15e-3);
+        assert_eq!(profile.len(), 30);
+        assert_depths(&depths(&profile), &[0.0; 30], dx);
+        assert!((profile[3].0 - 3.5 * dx).abs() < 1e-15);
+        let m = measure_pit(&profile, dx);
+        assert_eq!(m.shape, PitShape::NoPit);
+        assert_eq!((m.area_2d_m2, m.volume_axisymmetric_m3), (0.0, 0.0));
+        assert_eq!(m.width_surface_m, 0.0);
+    }
+
+    #[test]
+    fn a_failed_top_layer_of_three_rows_is_three_spacings_deep() {
+        let dx = 0.5e-3;
+        let block = lattice(10, 20, dx, |_, _| true, |_, j| j < 3);
+        assert_depths(&depths(&pit_profile(&block, dx, 5e-3)), &[3.0; 10], dx);
+    }
+
+    #[test]
+    fn cracks_and_spall_under_intact_rock_do_not_count() {
+        let dx = 0.5e-3;
+        // A vertical crack in column 4 from row 1 to the bottom (row 59) under an intact top row,
+        // a cone crack from the surface's row 1 down and out, and back-face spall (rows 55..60).
+        let block = lattice(
+            30,
+            60,
+            dx,
+            |_, _| true,
+            |i, j| (i == 4 && j >= 1) || (j >= 1 && i == 10 + j / 3) || j >= 55,
+        );
+        let profile = pit_profile(&block, dx, 15e-3);
+        assert_depths(&depths(&profile), &[0.0; 30], dx);
+        // The old rule would have read the spall's 29.75 mm; here there is no pit.
+        assert_eq!(measure_pit(&profile, dx).shape, PitShape::NoPit);
+    }
+
+    #[test]
+    fn a_fully_failed_column_reads_its_deepest_failed_point() {
+        let dx = 1e-3;
+        // Column 2 failed through all 8 rows: 7.5 dx + dx/2 = 8 dx (the block's depth); column 5
+        // failed above row 4, intact below: 4 dx.
+        let block = lattice(8, 8, dx, |_, _| true, |i, j| i == 2 || (i == 5 && j < 4));
+        assert_depths(
+            &depths(&pit_profile(&block, dx, 8e-3)),
+            &[0.0, 0.0, 8.0, 0.0, 0.0, 4.0, 0.0, 0.0],
+            dx,
+        );
+    }
+
+    #[test]
+    fn empty_bins_take_the_deeper_neighbour_inside_the_block_and_zero_outside() {
+        let dx = 1e-3;
+        // Columns 0, 4 and 5 have left as debris; failed tops: column 1 one row, column 3 two
+        // rows, column 6 five rows, column 9 three rows. Bins 10 and 11 are beyond the block.
+        let block = lattice(
+            10,
+            20,
+            dx,
+            |i, _| i != 0 && i != 4 && i != 5,
+            |i, j| match i {
+                1 => j < 1,
+                3 => j < 2,
+                6 => j < 5,
+                9 => j < 3,
+                _ => false,
+            },
+        );
+        assert_depths(
+            &depths(&pit_profile(&block, dx, 12e-3)),
+            &[1.0, 1.0, 0.0, 2.0, 5.0, 5.0, 5.0, 0.0, 0.0, 3.0, 0.0, 0.0],
+            dx,
+        );
+        // No points at all: no pit.
+        assert_depths(&depths(&pit_profile(&[], dx, 3e-3)), &[0.0; 3], dx);
+    }
+
+    #[test]
+    fn non_finite_and_out_of_range_points_are_skipped() {
+        let dx = 1e-3;
+        let mut block = lattice(4, 6, dx, |_, _| true, |_, _| false);
+        let bad = [
+            (f64::NAN, 0.5e-3),
+            (0.5e-3, f64::NAN),
+            (f64::INFINITY, 0.5e-3),
+            (-0.5e-3, 10e-3),
+            (4e-3, 10e-3),
+        ];
+        // Failed and intact versions of each bad point: none may change the profile (an intact
+        // NaN depth in bin 0 would otherwise be taken as its surface).
+        for (r, d) in bad {
+            for failed in [true, false] {
+                block.push(RockPoint {
+                    r_m: r,
+                    depth_m: d,
+                    failed,
+                });
+            }
+        }
+        assert_depths(&depths(&pit_profile(&block, dx, 4e-3)), &[0.0; 4], dx);
+        assert!(pit_profile(&block, 0.0, 4e-3).is_empty());
+        assert!(pit_profile(&block, f64::NAN, 4e-3).is_empty());
+        assert!(pit_profile(&block, dx, -1.0).is_empty());
+    }
+
     #[test]
     fn a_w_pit_and_a_v_pit_are_told_apart() {
-        let bin = 0.5e-3;
-        // V: deepest on the axis, shallower outward.
-        let v: Vec<(f64, f64)> = (0..20)
-            .map(|k| (k as f64 * bin, 10e-3 - k as f64 * 0.5e-3))
-            .collect();
-        let m = measure_pit(&pit_profile(&v, bin, 15e-3), bin);
+        let dx = 0.5e-3;
+        // V: column i failed through its top 20 - i rows, 10 mm on the axis, shallower outward.
+        let v = lattice(30, 60, dx, |_, _| true, |i, j| j + i < 20);
+        let m = measure_pit(&pit_profile(&v, dx, 15e-3), dx);
         assert_eq!(m.shape, PitShape::V);
         assert!((m.depth_max_m - 10e-3).abs() < 1e-15);
-        // W: 5 mm on the axis, 8 mm at r = 3 mm.
-        let w = [(0.0, 5e-3), (0.6e-3, 5e-3), (3e-3, 8e-3), (5e-3, 2e-3)];
-        let m = measure_pit(&pit_profile(&w, bin, 15e-3), bin);
+        // W: 5 mm on the axis (columns 0, 1: 10 rows), 8 mm at r in [3, 3.5) mm (column 6: 16
+        // rows), 2 mm at [5, 5.5) mm (column 10: 4 rows).
+        let rows = |i: usize| match i {
+            0 | 1 => 10,
+            6 => 16,
+            10 => 4,
+            _ => 0,
+        };
+        let w = lattice(30, 60, dx, |_, _| true, |i, j| j < rows(i));
+        let m = measure_pit(&pit_profile(&w, dx, 15e-3), dx);
         assert_eq!(m.shape, PitShape::W);
         assert!((m.w_index - 1.6).abs() < 1e-12);
+        assert!((m.depth_on_axis_m - 5e-3).abs() < 1e-15);
         // Widths: the outermost bin reached is [5, 5.5) mm; half depth (4 mm) reaches [3, 3.5).
         assert!((m.width_surface_m - 11e-3).abs() < 1e-12);
         assert!((m.width_half_depth_m - 7e-3).abs() < 1e-12);
-        assert_eq!(
-            measure_pit(&pit_profile(&[], bin, 15e-3), bin).shape,
-            PitShape::NoPit
+        // Area: 2 dx (5 + 5 + 8 + 2) mm = 2e-5 m^2. Volume: annuli pi ((k+1)^2 - k^2) dx^2 times
+        // depth: pi dx^2 (1 * 5 + 3 * 5 + 13 * 8 + 21 * 2) mm = pi * 0.25e-6 * 166e-3 m^3.
+        assert!((m.area_2d_m2 - 2e-5).abs() < 1e-18);
+        assert!((m.volume_axisymmetric_m3 - PI * 41.5e-9).abs() < 1e-20);
+        // Undecided: flanks 10 % deeper than the axis (columns 0, 1: 10 rows; column 5: 11).
+        let u = lattice(
+            30,
+            60,
+            dx,
+            |_, _| true,
+            |i, j| {
+                j < match i {
+                    0 | 1 => 10,
+                    5 => 11,
+                    _ => 0,
+                }
+            },
         );
+        let m = measure_pit(&pit_profile(&u, dx, 15e-3), dx);
+        assert_eq!(m.shape, PitShape::Undecided);
+    }
+
+    /// Points on the rim r(theta) at `n` evenly spaced angles over [0, span).
+    fn rim(n: usize, span: f64, r: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+        (0..n)
+            .map(|m| {
+                let theta = span * (m as f64 + 0.5) / n as f64;
+                (r(theta) * theta.cos(), r(theta) * theta.sin())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn rim_points_at_the_sector_centres_give_the_modes_exactly() {
+        // One point per sector at its centre: R is r(theta) sampled at the sector centres, and a
+        // band-limited r (modes 0, 2, 4 with 64 sectors over the full circle) comes back exactly.
+        let sectors = 16;
+        let r = |t: f64| 5.0 + 0.5 * (4.0 * t).cos() + 0.25 * (2.0 * t).cos();
+        let points = rim(sectors, FRAC_PI_2, r);
+        let modes = rim_modes(&points, sectors, true, 8).unwrap();
+        assert_eq!(modes.sector_radius_m.len(), sectors);
+        assert!((modes.mean_radius_m - 5.0).abs() < 1e-12);
+        for (k, a) in (1..).zip(&modes.amplitudes) {
+            let want = match k {
+                2 => 0.05,
+                4 => 0.1,
+                _ => 0.0,
+            };
+            assert!((a - want).abs() < 1e-12, "mode {k}: {a}");
+        }
+        assert_eq!(modes.dominant_mode, Some(4));
+    }
+
+    #[test]
+    fn a_four_petal_rim_over_the_quarter_is_mode_four() {
+        // Dense points on r = 5 + 0.5 cos(4 theta) over the quarter, 32 sectors of half-width
+        // h = pi / 128. Where r is monotone over a sector, its maximum is the edge value
+        // 5 + a cos(k c) cos(k h) + a |sin(k c)| sin(k h) (a = 0.5, k = 4, c the centre): mode k
+        // shrinks by cos(k h) and |sin| adds only modes 0, 2k, 4k, ..., raising the mean by
+        // (2 / pi) a sin(k h). So A_4 = a cos(kh) / (5 + (2 / pi) a sin(kh)) = 0.4976 / 5.0312
+        // = 0.0989 (the few sectors holding an extremum move it by O(a (kh)^2 k / sectors)):
+        // within 0.003 of 0.1.
+        let points = rim(20_000, FRAC_PI_2, |t| 5.0 + 0.5 * (4.0 * t).cos());
+        let modes = rim_modes(&points, 32, true, 12).unwrap();
+        assert_eq!(modes.dominant_mode, Some(4));
+        assert!(
+            (modes.amplitudes[3] - 0.1).abs() < 3e-3,
+            "{}",
+            modes.amplitudes[3]
+        );
+        assert!((modes.mean_radius_m - 5.0).abs() < 0.05);
+        // The mirrors leave no odd mode.
+        for k in (1..=12).step_by(2) {
+            assert!(modes.amplitudes[k - 1] < 1e-12, "mode {k}");
+        }
+    }
+
+    #[test]
+    fn a_circle_has_no_modes() {
+        let points = rim(20_000, 2.0 * PI, |_| 4.0);
+        for quarter in [false, true] {
+            // Over the quarter every point folds back into [0, pi/2].
+            let modes = rim_modes(&points, 24, quarter, 10).unwrap();
+            assert!((modes.mean_radius_m - 4.0).abs() < 1e-12);
+            assert!(modes.amplitudes.iter().all(|&a| a < 1e-12), "{modes:?}");
+        }
+    }
+
+    #[test]
+    fn a_five_petal_rim_needs_the_full_circle() {
+        // Same bound as the four-petal case with k = 5 and 128 sectors (h = pi / 128):
+        // A_5 = 0.5 cos(5h) / (5 + (2 / pi) 0.5 sin(5h)) = 0.4962 / 5.0390 = 0.0985.
+        let points = rim(40_000, 2.0 * PI, |t| 5.0 + 0.5 * (5.0 * t).cos());
+        let modes = rim_modes(&points, 128, false, 12).unwrap();
+        assert_eq!(modes.dominant_mode, Some(5));
+        assert!(
+            (modes.amplitudes[4] - 0.1).abs() < 4e-3,
+            "{}",
+            modes.amplitudes[4]
+        );
+        // The same rim read as a quarter domain folds it by the mirrors: no odd mode survives.
+        let quarter = rim_modes(&points, 16, true, 12).unwrap();
+        assert!(quarter.amplitudes[4] < 1e-12);
+        assert_ne!(quarter.dominant_mode, Some(5));
+    }
+
+    #[test]
+    fn rim_errors_are_typed() {
+        let points = rim(100, FRAC_PI_2, |_| 1.0);
+        assert_eq!(rim_modes(&[], 8, true, 4), Err(RimError::NoPoints));
+        assert_eq!(
+            rim_modes(&[(f64::NAN, 1.0)], 8, true, 4),
+            Err(RimError::NoPoints)
+        );
+        assert_eq!(rim_modes(&points, 0, true, 4), Err(RimError::NoSectors));
+        assert_eq!(
+            rim_modes(&[(0.0, 0.0)], 8, true, 4),
+            Err(RimError::ZeroRadius)
+        );
+        // 8 quarter sectors make 32 over the circle: modes up to 15.
+        assert!(rim_modes(&points, 8, true, 15).is_ok());
+        assert!(matches!(
+            rim_modes(&points, 8, true, 16),
+            Err(RimError::ModeNotResolved { limit: 15, .. })
+        ));
+        assert_eq!(rim_modes(&points, 8, false, 0).unwrap().dominant_mode, None);
     }
 
     #[test]

@@ -442,7 +442,7 @@ mod tests {
             60,
             dx,
             |_, _| true,
-            |i, j| (i == 4 && j >= 1) || (j >= 1 && i == 10 + j / 3) || j >= 55,
+            |i, j| (j >= 1 && (i == 4 || i == 10 + j / 3)) || j >= 55,
         );
         let profile = pit_profile(&block, dx, 15e-3);
         assert_depths(&depths(&profile), &[0.0; 30], dx);

@@ -7,7 +7,9 @@
 //!   jet axis in bins of the particle spacing dx. In a bin with an intact point, depth(r) =
 //!   max(0, d_intact - dx/2) with d_intact the depth of the shallowest intact point (lattice rows
 //!   sit at (j + 1/2) dx, so an undamaged block reads 0 and a failed top layer of n rows reads
-//!   n dx); cracks and spall below intact rock do not count. In a bin whose points have all
+//!   n dx); cracks and spall below intact rock do not count. A depth under dx/2 reads 0 (less
+//!   than half a row gone: an elastic dent, not a pit), and intact points more than dx/2 above
+//!   the original surface are not the surface (chunks thrown out). In a bin whose points have all
 //!   failed, depth(r) = the deepest failed point's depth + dx/2. A bin without points (its
 //!   material has left as debris) takes the deeper of the nearest non-empty bins on either side
 //!   (a lower bound on a washed-out column); empty bins from the axis outward take the first
@@ -81,7 +83,7 @@ pub fn pit_profile(points: &[RockPoint], bin_m: f64, radius_m: f64) -> Vec<(f64,
         let k = ((p.r_m / bin_m) as usize).min(bins - 1);
         if p.failed {
             failed[k] = failed[k].max(p.depth_m);
-        } else {
+        } else if p.depth_m >= -0.5 * bin_m {
             intact[k] = intact[k].min(p.depth_m);
         }
     }
@@ -90,7 +92,8 @@ pub fn pit_profile(points: &[RockPoint], bin_m: f64, radius_m: f64) -> Vec<(f64,
         .zip(&failed)
         .map(|(&i, &f)| {
             if i.is_finite() {
-                Some((i - 0.5 * bin_m).max(0.0))
+                let removed = i - 0.5 * bin_m;
+                Some(if removed < 0.5 * bin_m { 0.0 } else { removed })
             } else if f.is_finite() {
                 Some((f + 0.5 * bin_m).max(0.0))
             } else {
@@ -423,6 +426,18 @@ mod tests {
         assert_eq!(m.shape, PitShape::NoPit);
         assert_eq!((m.area_2d_m2, m.volume_axisymmetric_m3), (0.0, 0.0));
         assert_eq!(m.width_surface_m, 0.0);
+        // Pressed down elastically by a fifth of a row, or with an intact chunk flying above
+        // the surface, it still has no pit.
+        let mut dented = block.clone();
+        dented.iter_mut().for_each(|p| p.depth_m += 0.2 * dx);
+        assert_depths(&depths(&pit_profile(&dented, dx, 15e-3)), &[0.0; 30], dx);
+        let mut chunk = lattice(30, 60, dx, |_, _| true, |_, j| j < 2);
+        chunk.push(RockPoint {
+            r_m: 0.25 * dx,
+            depth_m: -3.0 * dx,
+            failed: false,
+        });
+        assert!((depths(&pit_profile(&chunk, dx, 15e-3))[0] - 2.0 * dx).abs() < 1e-12 * dx);
     }
 
     #[test]

@@ -20,7 +20,7 @@ use crate::harness::report::{write_atomic, write_csv};
 use crate::vtu::{write_collection, write_snapshot};
 use crate::UsageError;
 use anyhow::Context;
-use rockjet::scene::{probe_stresses_pa, rock_failure, Scene, SceneError};
+use rockjet::scene::{JetRun, Scene, SceneError};
 use rockjet::sph::solver::Simulation;
 use serde::Serialize;
 use std::io::IsTerminal;
@@ -124,8 +124,11 @@ struct Row {
     time_s: f64,
     failed_count: usize,
     failed_volume_m2: f64,
+    fractured_length_m: f64,
+    debris_count: usize,
     pit_depth_m: f64,
     pit_width_m: f64,
+    pit_w_index: f64,
     kinetic_energy_j_m: f64,
     internal_energy_j_m: f64,
     boundary_work_j_m: f64,
@@ -136,16 +139,19 @@ struct Row {
 }
 
 /// Words of one row in a checkpoint, before its probes.
-const ROW_WORDS: usize = 9;
+const ROW_WORDS: usize = 12;
 
 impl Row {
     fn to_words(&self, out: &mut Vec<u64>) {
         out.push(self.time_s.to_bits());
         out.push(self.failed_count as u64);
+        out.push(self.debris_count as u64);
         for x in [
             self.failed_volume_m2,
+            self.fractured_length_m,
             self.pit_depth_m,
             self.pit_width_m,
+            self.pit_w_index,
             self.kinetic_energy_j_m,
             self.internal_energy_j_m,
             self.boundary_work_j_m,
@@ -161,13 +167,16 @@ impl Row {
         Row {
             time_s: f(0),
             failed_count: w[1] as usize,
-            failed_volume_m2: f(2),
-            pit_depth_m: f(3),
-            pit_width_m: f(4),
-            kinetic_energy_j_m: f(5),
-            internal_energy_j_m: f(6),
-            boundary_work_j_m: f(7),
-            energy_budget_j_m: f(8),
+            debris_count: w[2] as usize,
+            failed_volume_m2: f(3),
+            fractured_length_m: f(4),
+            pit_depth_m: f(5),
+            pit_width_m: f(6),
+            pit_w_index: f(7),
+            kinetic_energy_j_m: f(8),
+            internal_energy_j_m: f(9),
+            boundary_work_j_m: f(10),
+            energy_budget_j_m: f(11),
             probe_stress_pa: w[ROW_WORDS..].iter().map(|&x| f64::from_bits(x)).collect(),
         }
     }
@@ -270,7 +279,7 @@ fn run_in<const D: usize>(
     let out = options.out;
     std::fs::create_dir_all(out)
         .map_err(|e| UsageError(format!("cannot create --out {}: {e}", out.display())))?;
-    let (mut sim, mut inflow) = scene.build::<D>().map_err(|e| refused(path, e))?;
+    let mut run = JetRun::<D>::new(scene).map_err(|e| refused(path, e))?;
     let dx = scene.run.spacing_mm * 1e-3;
     let end = scene.run.end_time_us * 1e-6;
     let interval = scene.run.output_interval_us * 1e-6;
@@ -282,35 +291,37 @@ fn run_in<const D: usize>(
     let probes = scene.probes();
     let probe_names: Vec<String> = probes.iter().map(|p| p.name.clone()).collect();
     let mut state = Progress {
-        scene_fingerprint: fingerprint(&sim),
+        scene_fingerprint: fingerprint(&run.sim),
         rows_added: 0,
         next_s: 0.0,
         checkpoint_s: 0.0,
         rows: Vec::new(),
     };
     if options.resume {
-        state = resume(&checkpoint_path, path, &mut sim, probes.len())?;
-        inflow.rows_added = state.rows_added;
+        state = resume(&checkpoint_path, path, &mut run.sim, probes.len())?;
+        run.inflow.rows_added = state.rows_added;
     }
     let started = Instant::now();
-    let steps_at_start = sim.steps();
+    let steps_at_start = run.sim.steps();
     let progress = std::io::stderr().is_terminal();
     let mut record = !options.resume;
     loop {
         if record {
-            let failure = rock_failure(&sim, dx);
-            let p = &sim.particles;
+            let o = run.observe();
             state.rows.push(Row {
-                time_s: sim.time_s(),
-                failed_count: failure.failed,
-                failed_volume_m2: failure.failed_volume_m3,
-                pit_depth_m: failure.pit_depth_m,
-                pit_width_m: failure.pit_width_m,
-                kinetic_energy_j_m: p.kinetic_energy_j(),
-                internal_energy_j_m: p.internal_energy_j(),
-                boundary_work_j_m: sim.boundary_work_j(),
-                energy_budget_j_m: sim.energy_budget_j(),
-                probe_stress_pa: probe_stresses_pa(&sim, &probes),
+                time_s: o.time_s,
+                failed_count: o.failed_count,
+                failed_volume_m2: o.failed_volume_m3,
+                fractured_length_m: o.fractured_length_m,
+                debris_count: o.debris_count,
+                pit_depth_m: o.pit.depth_max_m,
+                pit_width_m: o.pit.width_surface_m,
+                pit_w_index: o.pit.w_index,
+                kinetic_energy_j_m: o.kinetic_energy_j,
+                internal_energy_j_m: o.internal_energy_j,
+                boundary_work_j_m: o.boundary_work_j,
+                energy_budget_j_m: o.energy_budget_j,
+                probe_stress_pa: o.probe_stress_pa,
             });
             let snapshots: Vec<(f64, String)> = state
                 .rows
@@ -319,7 +330,7 @@ fn run_in<const D: usize>(
                 .map(|(k, row)| (row.time_s, format!("snapshot_{k:04}.vtu")))
                 .collect();
             if let Some((_, file)) = snapshots.last() {
-                write_snapshot(&out.join(file), &sim)?;
+                write_snapshot(&out.join(file), &run.sim)?;
             }
             write_collection(&out.join("run.pvd"), &snapshots)?;
             write_csv(&out.join("time_series.csv"), &state.rows)?;
@@ -329,16 +340,19 @@ fn run_in<const D: usize>(
             )?;
         }
         record = true;
-        let done = sim.time_s() >= end * (1.0 - 1e-12);
+        let now = run.sim.time_s();
+        let done = now >= end * (1.0 - 1e-12);
         let stop = options
             .stop_after_s
-            .is_some_and(|t| sim.time_s() >= t * (1.0 - 1e-12));
-        let checkpoint_due =
-            sim.time_s() >= state.checkpoint_s + checkpoint_interval * (1.0 - 1e-12);
+            .is_some_and(|t| now >= t * (1.0 - 1e-12));
+        let checkpoint_due = now >= state.checkpoint_s + checkpoint_interval * (1.0 - 1e-12);
         if done || stop || checkpoint_due {
-            state.checkpoint_s = sim.time_s();
-            state.rows_added = inflow.rows_added;
-            write_atomic(&checkpoint_path, &sim.save_checkpoint(&state.to_words()))?;
+            state.checkpoint_s = now;
+            state.rows_added = run.inflow.rows_added;
+            write_atomic(
+                &checkpoint_path,
+                &run.sim.save_checkpoint(&state.to_words()),
+            )?;
         }
         if done {
             break;
@@ -346,30 +360,15 @@ fn run_in<const D: usize>(
         if stop {
             eprintln!(
                 "stopped at t = {:.3} us with a checkpoint; continue with --resume {}",
-                sim.time_s() * 1e6,
+                now * 1e6,
                 out.display()
             );
             return Ok(true);
         }
         let next = (state.next_s + interval).min(end);
         state.next_s = next;
-        let steps_before = sim.steps();
-        while sim.time_s() < next {
-            sim.step(next - sim.time_s()).with_context(|| {
-                format!(
-                    "run stopped at t = {:.3e} s after {} steps",
-                    sim.time_s(),
-                    sim.steps() - steps_before
-                )
-            })?;
-            if next - sim.time_s() < 1e-12 * next {
-                sim.set_time_s(next);
-            }
-            let rows = inflow.rows_due(sim.time_s());
-            if !rows.is_empty() {
-                sim.add_particles(&rows).context("jet inflow")?;
-            }
-            sim.remove_particles(|x, _| scene.outside(x, &inflow));
+        let steps_before = run.sim.steps();
+        run.advance_to(next, |sim| {
             if progress && sim.steps() % 50 == 0 {
                 let wall = started.elapsed().as_secs_f64();
                 let left = wall * (end - sim.time_s()) / sim.time_s().max(1e-30);
@@ -382,11 +381,19 @@ fn run_in<const D: usize>(
                     left
                 );
             }
-        }
+        })
+        .with_context(|| {
+            format!(
+                "run stopped at t = {:.3e} s after {} steps",
+                run.sim.time_s(),
+                run.sim.steps() - steps_before
+            )
+        })?;
     }
     if progress {
         eprintln!();
     }
+    let sim = &run.sim;
     let last = state.rows.last().expect("at least the initial row");
     let summary = format!(
         "scene {}\nparticles {}\nsteps {}\nwall time {:.1} s\nfailed rock particles {}\npit depth {:.2} mm, width {:.2} mm\n",
@@ -399,7 +406,7 @@ fn run_in<const D: usize>(
         last.pit_width_m * 1e3
     );
     write_atomic(&out.join("summary.txt"), summary.as_bytes())?;
-    damage_map(&sim, &out.join("damage.png"), dx)?;
+    damage_map(sim, &out.join("damage.png"), dx)?;
     print!("{summary}");
     Ok(true)
 }

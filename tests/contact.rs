@@ -74,6 +74,7 @@ fn water_hammer_on_an_elastic_block_matches_the_two_media_solution() {
     let materials: Vec<Box<dyn MaterialModel<1>>> = vec![
         Box::new(SolidModel::new(rock)),
         Box::new(FluidModel {
+            min_density_kg_m3: 0.0,
             eos: Gruneisen::new(water).unwrap(),
         }),
     ];

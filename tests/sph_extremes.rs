@@ -68,7 +68,10 @@ fn water_at_345_m_s_onto_a_wall_reaches_the_exact_plateau() {
     };
     let mut sim = Simulation::new(
         column((length / dx) as usize, dx, 1000.0, 0.0, |_| 345.0),
-        vec![Box::new(FluidModel { eos: water })],
+        vec![Box::new(FluidModel {
+            min_density_kg_m3: 0.0,
+            eos: water,
+        })],
         settings,
         vec![wall],
         vec![],
@@ -112,7 +115,10 @@ fn einfeldt_near_vacuum_double_rarefaction_is_finite_or_a_typed_error() {
             e,
             |x| if x < 0.5 { -2.0 } else { 2.0 },
         ),
-        vec![Box::new(FluidModel { eos: gas })],
+        vec![Box::new(FluidModel {
+            min_density_kg_m3: 0.0,
+            eos: gas,
+        })],
         SphSettings::default(),
         vec![],
         vec![],
@@ -157,7 +163,10 @@ fn water_pulled_apart_is_finite_or_a_typed_error() {
             0.0,
             |x| if x < 0.1 { -50.0 } else { 50.0 },
         ),
-        vec![Box::new(FluidModel { eos: water })],
+        vec![Box::new(FluidModel {
+            min_density_kg_m3: 0.0,
+            eos: water,
+        })],
         SphSettings::default(),
         vec![],
         vec![],
@@ -245,6 +254,7 @@ fn tabulated_co2_columns_colliding_reach_the_real_fluid_riemann_plateau() {
             }
         }),
         vec![Box::new(FluidModel {
+            min_density_kg_m3: 0.0,
             eos: RealFluid::tabulated(FluidKind::Co2, table),
         })],
         SphSettings {

@@ -425,7 +425,12 @@ mod tests {
         assert_eq!(direct.phase, Phase::TwoPhase);
         let t = table.lookup(rho, e).expect("lookup in the dome");
         assert!(t.c_m_s > 0.0);
-        assert!(((t.c_m_s - direct.w_m_s) / direct.w_m_s).abs() < 0.05, "{} vs {}", t.c_m_s, direct.w_m_s);
+        assert!(
+            ((t.c_m_s - direct.w_m_s) / direct.w_m_s).abs() < 0.05,
+            "{} vs {}",
+            t.c_m_s,
+            direct.w_m_s
+        );
         assert!(((t.p_pa - direct.p_pa) / direct.p_pa).abs() < 1e-3);
     }
 

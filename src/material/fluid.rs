@@ -75,21 +75,46 @@ pub fn check_fluid_input(density_kg_m3: f64, energy_j_kg: f64) -> Result<(), Flu
 }
 
 /// A fluid measured from an ambient pressure: p - p_ambient, the pressure SPH sees, whose free
-/// surfaces carry zero (a jet leaving its nozzle at the outlet pressure keeps its size); the
-/// sound speed is the fluid's own.
+/// surfaces carry zero (a jet leaving its nozzle at the outlet pressure keeps its size), and
+/// floored at `cutoff_pa` like [`PressureCutoff`]; the sound speed is the fluid's own.
 #[derive(Debug, Clone)]
 pub struct GaugePressure<E> {
     pub eos: E,
     pub ambient_pa: f64,
+    pub cutoff_pa: f64,
 }
 
 impl<E: FluidEos> FluidEos for GaugePressure<E> {
     fn state(&self, density_kg_m3: f64, energy_j_kg: f64) -> Result<FluidState, FluidStateError> {
         let state = self.eos.state(density_kg_m3, energy_j_kg)?;
         Ok(FluidState {
-            pressure_pa: state.pressure_pa - self.ambient_pa,
+            pressure_pa: (state.pressure_pa - self.ambient_pa).max(self.cutoff_pa),
             ..state
         })
+    }
+}
+
+/// A closed-form fluid that cannot hold tension below `cutoff_pa`: the pressure cutoff of
+/// hydrocode fluid materials (a liquid cavitates, a splash separates instead of pulling). The
+/// pressure is floored; the derivatives, and so the sound speed, are taken at the floor with the
+/// fluid's own slopes, which keeps c real in deep expansion (where the Grüneisen expanded branch,
+/// p = rho0 C^2 mu + gamma0 E, would give c^2 = C^2 + gamma0 rho0 p / rho^2 < 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressureCutoff<E> {
+    pub eos: E,
+    pub cutoff_pa: f64,
+}
+
+impl<E: AnalyticEos> AnalyticEos for PressureCutoff<E> {
+    fn pressure_and_derivatives(
+        &self,
+        density_kg_m3: f64,
+        energy_j_kg: f64,
+    ) -> Result<(f64, f64, f64), FluidStateError> {
+        let (p, dp_drho, dp_de) = self
+            .eos
+            .pressure_and_derivatives(density_kg_m3, energy_j_kg)?;
+        Ok((p.max(self.cutoff_pa), dp_drho, dp_de))
     }
 }
 
@@ -124,10 +149,45 @@ mod tests {
         let gauge = GaugePressure {
             eos: gas,
             ambient_pa: 1e5,
-        }
-        .state(1.2, 2.5e5)
+            cutoff_pa: f64::NEG_INFINITY,
+        };
+        let state = gauge.state(1.2, 2.5e5).unwrap();
+        assert_eq!(state.pressure_pa, absolute.pressure_pa - 1e5);
+        assert_eq!(state.sound_speed_m_s, absolute.sound_speed_m_s);
+        // Far below the ambient the floor holds.
+        let floored = GaugePressure {
+            cutoff_pa: -2e4,
+            ..gauge
+        };
+        assert_eq!(floored.state(0.1, 2.5e5).unwrap().pressure_pa, -2e4);
+    }
+
+    #[test]
+    fn a_cut_grueneisen_holds_no_tension_and_keeps_a_real_sound_speed() {
+        use crate::material::gruneisen::{Gruneisen, GruneisenParameters};
+        // The seed's Table 1 set (a = 0, gamma0 = 0.11), pulled to rho = 236 kg/m^3 with
+        // e = 201 kJ/kg as a splash particle was: p = -1.6 GPa and c^2 = C^2 + gamma0 rho0 p /
+        // rho^2 = 1.85e6 - 3.5e6 m^2/s^2, refused.
+        let seed = Gruneisen::new(GruneisenParameters {
+            reference_density_kg_m3: 1112.0,
+            c_m_s: 1360.0,
+            s1: 2.56,
+            s2: 1.986,
+            s3: 0.2268,
+            gamma0: 0.11,
+            a: 0.0,
+        })
         .unwrap();
-        assert_eq!(gauge.pressure_pa, absolute.pressure_pa - 1e5);
-        assert_eq!(gauge.sound_speed_m_s, absolute.sound_speed_m_s);
+        assert!(seed.state(236.0, 2.01e5).is_err());
+        let cut = PressureCutoff {
+            eos: seed,
+            cutoff_pa: 0.0,
+        };
+        let state = cut.state(236.0, 2.01e5).unwrap();
+        assert_eq!(state.pressure_pa, 0.0);
+        // At p = 0 the expanded branch's c^2 is (dp/drho)_e = C^2.
+        assert!((state.sound_speed_m_s - 1360.0).abs() < 1e-9);
+        // In compression nothing changes.
+        assert_eq!(cut.state(1200.0, 1e4), seed.state(1200.0, 1e4));
     }
 }

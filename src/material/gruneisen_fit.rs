@@ -161,11 +161,25 @@ mod tests {
         let real = RealFluid::direct(FluidKind::Co2);
         let fit = fit_hugoniot(&real, state.rho_kg_m3, state.e_j_kg, 320.0, 16).unwrap();
         let p = fit.parameters;
-        assert!((p.c_m_s / state.w_m_s - 1.0).abs() < 0.15, "C {} c0 {}", p.c_m_s, state.w_m_s);
+        assert!(
+            (p.c_m_s / state.w_m_s - 1.0).abs() < 0.15,
+            "C {} c0 {}",
+            p.c_m_s,
+            state.w_m_s
+        );
         assert!(p.s1 > 1.0 && p.s1 < 3.0, "S1 {}", p.s1);
         assert!((p.gamma0 / state.gruneisen - 1.0).abs() < 1e-5);
-        assert!(fit.max_shock_speed_error < 0.05, "{}", fit.max_shock_speed_error);
-        assert_eq!(fit.reference_pressure_pa, real.state(state.rho_kg_m3, state.e_j_kg).unwrap().pressure_pa);
+        assert!(
+            fit.max_shock_speed_error < 0.05,
+            "{}",
+            fit.max_shock_speed_error
+        );
+        assert_eq!(
+            fit.reference_pressure_pa,
+            real.state(state.rho_kg_m3, state.e_j_kg)
+                .unwrap()
+                .pressure_pa
+        );
     }
 
     #[test]

@@ -9,11 +9,16 @@
 //! - `tabulated`: the real fluid's (rho, e) table (`crate::eos::table`) at the exit state,
 //!   with the pressure measured from the outlet pressure (`GaugePressure`), so that the jet leaves
 //!   the nozzle at zero SPH pressure as in the Grüneisen choices.
+//!
+//! Every choice holds at most `jet.tension_limit_mpa` of tension below the ambient (default 0:
+//! a splash separates rather than pulls, the pressure cutoff of hydrocode fluids,
+//! `crate::material::fluid::PressureCutoff`). Without it the seed's set, pulled apart in the
+//! splash, reaches -1.6 GPa and an imaginary sound speed within 370 us (2-D, 1 mm).
 
 use super::{JetEos, SceneError, JET};
 use crate::eos::table::{EosTable, TableRange};
 use crate::eos::FluidKind;
-use crate::material::fluid::GaugePressure;
+use crate::material::fluid::{GaugePressure, PressureCutoff};
 use crate::material::gruneisen::{Gruneisen, GruneisenParameters};
 use crate::material::gruneisen_fit::{fit_hugoniot, HugoniotFit};
 use crate::material::real_fluid::RealFluid;
@@ -31,7 +36,7 @@ const TABLE_NODES: usize = 129;
 /// The jet fluid's EOS as the SPH run uses it.
 #[derive(Debug, Clone)]
 enum JetEosModel {
-    Gruneisen(Gruneisen),
+    Gruneisen(PressureCutoff<Gruneisen>),
     Table(GaugePressure<RealFluid<EosTable>>),
 }
 
@@ -49,12 +54,17 @@ pub struct JetFluid {
 
 impl JetFluid {
     /// The jet fluid for `choice`, from the nozzle's exit state `flow`.
-    pub fn new(choice: JetEos, fluid: FluidKind, flow: &NozzleFlow) -> Result<Self, SceneError> {
+    pub fn new(
+        choice: JetEos,
+        fluid: FluidKind,
+        flow: &NozzleFlow,
+        cutoff_pa: f64,
+    ) -> Result<Self, SceneError> {
         let build = |e: String| SceneError::Build(format!("jet EOS {}: {e}", choice.name()));
         let printed = |params: GruneisenParameters| -> Result<Self, SceneError> {
             let eos = Gruneisen::new(params).map_err(|e| build(e.to_string()))?;
             Ok(Self {
-                model: JetEosModel::Gruneisen(eos),
+                model: JetEosModel::Gruneisen(PressureCutoff { eos, cutoff_pa }),
                 density_kg_m3: params.reference_density_kg_m3,
                 energy_j_kg: 0.0,
                 sound_speed_m_s: params.c_m_s,
@@ -100,6 +110,7 @@ impl JetFluid {
                     model: JetEosModel::Table(GaugePressure {
                         eos: RealFluid::tabulated(fluid, table),
                         ambient_pa: flow.exit.state.p_pa,
+                        cutoff_pa,
                     }),
                     density_kg_m3: exit.rho_kg_m3,
                     energy_j_kg: exit_energy_j_kg,
@@ -110,11 +121,23 @@ impl JetFluid {
         }
     }
 
+    /// The density floor of the jet's particles: half the entry density (spray keeps its
+    /// droplets' density; below the ambient the fluid holds no pressure anyway) [kg/m^3].
+    fn min_density_kg_m3(&self) -> f64 {
+        0.5 * self.density_kg_m3
+    }
+
     /// The SPH material of the jet.
     pub fn material<const D: usize>(&self) -> Box<dyn MaterialModel<D>> {
         match &self.model {
-            JetEosModel::Gruneisen(eos) => Box::new(FluidModel { eos: *eos }),
-            JetEosModel::Table(eos) => Box::new(FluidModel { eos: eos.clone() }),
+            JetEosModel::Gruneisen(eos) => Box::new(FluidModel {
+                eos: *eos,
+                min_density_kg_m3: self.min_density_kg_m3(),
+            }),
+            JetEosModel::Table(eos) => Box::new(FluidModel {
+                eos: eos.clone(),
+                min_density_kg_m3: self.min_density_kg_m3(),
+            }),
         }
     }
 }
@@ -170,4 +193,3 @@ impl<const D: usize> JetInflow<D> {
         }
     }
 }
-

@@ -15,8 +15,10 @@
 //! The jet's EOS choices are in [`jet`].
 
 pub mod jet;
+pub mod run;
 
 pub use jet::{JetFluid, JetInflow};
+pub use run::{JetRun, Observation};
 
 use crate::eos::FluidKind;
 use crate::kernel::KernelKind;
@@ -26,8 +28,8 @@ use crate::nozzle::{Bore, Formulation, Friction, Inlet, Nozzle, NozzleFlow};
 use crate::sph::boundary::{MirrorKind, MirrorPlane, NonReflecting};
 use crate::sph::model::{MaterialModel, SolidModel};
 use crate::sph::particles::Particles;
-use jet::INLET_ROWS;
 use crate::sph::solver::{Simulation, SphSettings};
+use jet::INLET_ROWS;
 use nalgebra::SVector;
 use serde::Deserialize;
 
@@ -158,6 +160,9 @@ pub struct Jet {
     pub nozzle_length_mm: f64,
     #[serde(default = "default_roughness_um")]
     pub nozzle_roughness_um: f64,
+    /// Largest tension below the ambient the jet fluid holds before it cavitates [MPa].
+    #[serde(default)]
+    pub tension_limit_mpa: f64,
 }
 
 fn default_outlet_pressure_mpa() -> f64 {
@@ -339,6 +344,13 @@ impl Scene {
         positive("jet.outlet_pressure_mpa", self.jet.outlet_pressure_mpa)?;
         positive("jet.nozzle_length_mm", self.jet.nozzle_length_mm)?;
         positive("numerics.smoothing_factor", self.numerics.smoothing_factor)?;
+        if !(self.jet.tension_limit_mpa.is_finite() && self.jet.tension_limit_mpa >= 0.0) {
+            return Err(SceneError::Invalid {
+                key: "jet.tension_limit_mpa",
+                value: self.jet.tension_limit_mpa,
+                reason: "must be finite and not negative",
+            });
+        }
         for probe in self.explicit_probes.iter().flatten() {
             if !self.inside_rock(probe) {
                 return Err(SceneError::Invalid {
@@ -383,7 +395,12 @@ impl Scene {
 
     /// The jet's fluid from the nozzle's exit state.
     pub fn jet_fluid(&self, flow: &NozzleFlow) -> Result<JetFluid, SceneError> {
-        JetFluid::new(self.jet.eos, self.jet.fluid, flow)
+        JetFluid::new(
+            self.jet.eos,
+            self.jet.fluid,
+            flow,
+            -self.jet.tension_limit_mpa * 1e6,
+        )
     }
 
     /// The nozzle's exit state for the jet.
@@ -447,7 +464,9 @@ impl Scene {
         }
         let hjc = Hjc::new(self.rock.hjc).map_err(|e| SceneError::Build(e.to_string()))?;
         let fluid = self.jet_fluid(&flow)?;
-        let signal = hjc.longitudinal_wave_speed_m_s().max(fluid.sound_speed_m_s + u);
+        let signal = hjc
+            .longitudinal_wave_speed_m_s()
+            .max(fluid.sound_speed_m_s + u);
         let h = self.numerics.smoothing_factor * self.run.spacing_mm * 1e-3;
         let dt = 0.3 * h / (signal * (1.0 + 0.6 * self.numerics.viscosity_alpha));
         Ok(SceneSummary {
@@ -589,19 +608,6 @@ fn lattice<const D: usize>(n: usize, dx: f64) -> Vec<SVector<f64, D>> {
         .collect()
 }
 
-/// The seed's cumulative failure count and the pit it leaves, by a written rule: a rock particle
-/// has failed when its damage reaches 1; the pit depth is the deepest failed particle's distance
-/// below the original surface (y = 0) plus half a spacing; the width at the surface is twice the
-/// largest |x| of the failed particles within one spacing of the surface, plus one spacing (the
-/// mirror half is the other side).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Failure {
-    pub failed: usize,
-    pub failed_volume_m3: f64,
-    pub pit_depth_m: f64,
-    pub pit_width_m: f64,
-}
-
 /// Effective (von Mises) stress sqrt(3/2 S:S) [Pa] of the rock particle nearest to each probe.
 /// In 3-D the probe lies in the plane of the first axis.
 pub fn probe_stresses_pa<const D: usize>(sim: &Simulation<D>, probes: &[Probe]) -> Vec<f64> {
@@ -622,27 +628,6 @@ pub fn probe_stresses_pa<const D: usize>(sim: &Simulation<D>, probes: &[Probe]) 
                 .map_or(0.0, |i| (1.5 * p.deviator_pa[i].norm_squared()).sqrt())
         })
         .collect()
-}
-
-/// [`Failure`] of a scene's rock with spacing `spacing_m` (in 2-D, volumes per unit depth; in
-/// 3-D the quarter's, and |x| is the distance from the axis).
-pub fn rock_failure<const D: usize>(sim: &Simulation<D>, spacing_m: f64) -> Failure {
-    let p = &sim.particles;
-    let mut out = Failure::default();
-    let (mut deepest, mut widest) = (None::<f64>, None::<f64>);
-    for i in (0..p.len()).filter(|&i| p.material[i] == ROCK && sim.damage(i) >= 1.0) {
-        out.failed += 1;
-        out.failed_volume_m3 += p.mass_kg[i] / p.density_kg_m3[i];
-        let y0 = p.position_m[i][D - 1];
-        deepest = Some(deepest.map_or(-y0, |d: f64| d.max(-y0)));
-        if y0 > -spacing_m {
-            let x = p.position_m[i].rows(0, D - 1).norm();
-            widest = Some(widest.map_or(x, |w: f64| w.max(x)));
-        }
-    }
-    out.pit_depth_m = deepest.map_or(0.0, |d| d.max(0.0) + 0.5 * spacing_m);
-    out.pit_width_m = widest.map_or(0.0, |w| 2.0 * w + spacing_m);
-    out
 }
 
 #[cfg(test)]

@@ -12,6 +12,11 @@ pub trait MaterialModel<const D: usize>: Send + Sync {
     /// Shear modulus for the deviatoric stress rate [Pa]; 0 for fluids (no deviator).
     fn shear_modulus_pa(&self) -> f64;
 
+    /// Floor of the density the solver integrates [kg/m^3] (0: none).
+    fn minimum_density_kg_m3(&self) -> f64 {
+        0.0
+    }
+
     /// Sets pressure and sound speed of every particle of material `id` from its density,
     /// energy and (for solids) trial deviator, which it returns onto the yield surface.
     /// History (plastic strain, damage) is committed only when `commit` is true, so that a
@@ -65,11 +70,19 @@ pub trait MaterialModel<const D: usize>: Send + Sync {
 /// A fluid: pressure and sound speed from its EOS at (rho, e); no deviatoric stress.
 pub struct FluidModel<E: FluidEos + Send> {
     pub eos: E,
+    /// Floor of the particles' density [kg/m^3] (0: none). A fluid that holds no tension
+    /// (`crate::material::fluid::PressureCutoff`) has nothing that stops its continuity density
+    /// from falling as a splash spreads; the floor keeps it positive and h bounded.
+    pub min_density_kg_m3: f64,
 }
 
 impl<const D: usize, E: FluidEos + Send> MaterialModel<D> for FluidModel<E> {
     fn shear_modulus_pa(&self) -> f64 {
         0.0
+    }
+
+    fn minimum_density_kg_m3(&self) -> f64 {
+        self.min_density_kg_m3
     }
 
     fn update(

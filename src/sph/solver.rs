@@ -295,6 +295,11 @@ impl<const D: usize> Simulation<D> {
             / n
     }
 
+    /// Kinetic + internal energy the inflows have brought so far [J].
+    pub fn inflow_energy_j(&self) -> f64 {
+        self.inflow_energy_j
+    }
+
     /// Kinetic + internal energy, minus the boundary work and what the inflows brought, plus
     /// what left by outflow: conserved by the equations [J].
     pub fn energy_budget_j(&self) -> f64 {
@@ -583,7 +588,13 @@ impl<const D: usize> Simulation<D> {
 
     /// Advances v, rho, e and S by `dt` times the current rates.
     fn kick(&mut self, dt: f64) {
+        let floors: Vec<f64> = self
+            .materials
+            .iter()
+            .map(|m| m.minimum_density_kg_m3())
+            .collect();
         let p = &mut self.particles;
+        let material = &p.material;
         let rates = &self.rates;
         let deviator_rate = &self.deviator_rate;
         let density_rate = if self.settings.density == DensityMethod::Continuity {
@@ -600,7 +611,8 @@ impl<const D: usize> Simulation<D> {
             .for_each(|(i, (((v, rho), e), s))| {
                 let r = &rates[i];
                 *v += r.acceleration_m_s2 * dt;
-                *rho += density_rate * r.density_rate_kg_m3_s * dt;
+                *rho = (*rho + density_rate * r.density_rate_kg_m3_s * dt)
+                    .max(floors[material[i] as usize]);
                 *e += r.energy_rate_w_kg * dt;
                 *s += deviator_rate[i] * dt;
             });
@@ -853,7 +865,10 @@ mod tests {
         ];
         Simulation::new(
             p,
-            vec![Box::new(FluidModel { eos: gas() })],
+            vec![Box::new(FluidModel {
+                min_density_kg_m3: 0.0,
+                eos: gas(),
+            })],
             SphSettings::default(),
             walls,
             vec![],
@@ -946,7 +961,10 @@ mod tests {
         );
         let err = Simulation::new(
             p.clone(),
-            vec![Box::new(FluidModel { eos: gas() })],
+            vec![Box::new(FluidModel {
+                min_density_kg_m3: 0.0,
+                eos: gas(),
+            })],
             SphSettings::default(),
             vec![],
             vec![],
@@ -1003,62 +1021,64 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(24))]
+           #![proptest_config(ProptestConfig::with_cases(24))]
 
-        #[test]
-        fn the_pair_loop_conserves_momentum_and_energy_to_round_off(
-            points in prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, 0.5f64..2.0), 2..60),
-        ) {
-            // Random particles, no boundaries: sum m a = 0 and sum m (v.a + de/dt) = 0.
-            let mut p = Particles::default();
-            for &(x, y, vx, vy, rho) in &points {
-                p.push(SVector::<f64, 2>::new(x, y), SVector::<f64, 2>::new(vx, vy), 0.01 * rho, rho, 2.5, 0);
-            }
-            let sim = Simulation::new(p, vec![Box::new(FluidModel { eos: gas() })], SphSettings::default(), vec![], vec![]).unwrap();
-            let (mut momentum, mut scale, mut power, mut power_scale) = (SVector::<f64, 2>::zeros(), 0.0, 0.0, 0.0);
-            for (i, r) in sim.rates.iter().enumerate() {
-                let m = sim.particles.mass_kg[i];
-                momentum += r.acceleration_m_s2 * m;
-                scale += (r.acceleration_m_s2 * m).norm();
-                let work = m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2) + r.energy_rate_w_kg);
-                power += work;
-                power_scale += m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2).abs() + r.energy_rate_w_kg.abs());
-            }
-            prop_assert!(momentum.norm() <= 1e-13 * scale.max(1e-300), "{} vs {}", momentum.norm(), scale);
-            prop_assert!(power.abs() <= 1e-13 * power_scale.max(1e-300), "{} vs {}", power, power_scale);
-        }
+           #[test]
+           fn the_pair_loop_conserves_momentum_and_energy_to_round_off(
+               points in prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, 0.5f64..2.0), 2..60),
+           ) {
+               // Random particles, no boundaries: sum m a = 0 and sum m (v.a + de/dt) = 0.
+               let mut p = Particles::default();
+               for &(x, y, vx, vy, rho) in &points {
+                   p.push(SVector::<f64, 2>::new(x, y), SVector::<f64, 2>::new(vx, vy), 0.01 * rho, rho, 2.5, 0);
+               }
+               let sim = Simulation::new(p, vec![Box::new(FluidModel {
+    min_density_kg_m3: 0.0, eos: gas() })], SphSettings::default(), vec![], vec![]).unwrap();
+               let (mut momentum, mut scale, mut power, mut power_scale) = (SVector::<f64, 2>::zeros(), 0.0, 0.0, 0.0);
+               for (i, r) in sim.rates.iter().enumerate() {
+                   let m = sim.particles.mass_kg[i];
+                   momentum += r.acceleration_m_s2 * m;
+                   scale += (r.acceleration_m_s2 * m).norm();
+                   let work = m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2) + r.energy_rate_w_kg);
+                   power += work;
+                   power_scale += m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2).abs() + r.energy_rate_w_kg.abs());
+               }
+               prop_assert!(momentum.norm() <= 1e-13 * scale.max(1e-300), "{} vs {}", momentum.norm(), scale);
+               prop_assert!(power.abs() <= 1e-13 * power_scale.max(1e-300), "{} vs {}", power, power_scale);
+           }
 
-        #[test]
-        fn a_pair_force_is_the_same_seen_from_either_side(
-            dx in -0.02f64..0.02, dy in -0.02f64..0.02, vx in -1.0f64..1.0, rho in 0.5f64..2.0,
-        ) {
-            let mut p = Particles::default();
-            p.push(SVector::<f64, 2>::new(0.5, 0.5), SVector::<f64, 2>::new(vx, 0.0), 1e-4, 1.0, 2.5, 0);
-            p.push(SVector::<f64, 2>::new(0.5 + dx, 0.5 + dy), SVector::<f64, 2>::zeros(), 1e-4 * rho, rho, 2.0, 0);
-            let sim = Simulation::new(p, vec![Box::new(FluidModel { eos: gas() })], SphSettings::default(), vec![], vec![]).unwrap();
-            let f0 = sim.rates[0].acceleration_m_s2 * sim.particles.mass_kg[0];
-            let f1 = sim.rates[1].acceleration_m_s2 * sim.particles.mass_kg[1];
-            prop_assert!((f0 + f1).norm() <= 1e-15 * f0.norm().max(1e-300));
-        }
+           #[test]
+           fn a_pair_force_is_the_same_seen_from_either_side(
+               dx in -0.02f64..0.02, dy in -0.02f64..0.02, vx in -1.0f64..1.0, rho in 0.5f64..2.0,
+           ) {
+               let mut p = Particles::default();
+               p.push(SVector::<f64, 2>::new(0.5, 0.5), SVector::<f64, 2>::new(vx, 0.0), 1e-4, 1.0, 2.5, 0);
+               p.push(SVector::<f64, 2>::new(0.5 + dx, 0.5 + dy), SVector::<f64, 2>::zeros(), 1e-4 * rho, rho, 2.0, 0);
+               let sim = Simulation::new(p, vec![Box::new(FluidModel {
+    min_density_kg_m3: 0.0, eos: gas() })], SphSettings::default(), vec![], vec![]).unwrap();
+               let f0 = sim.rates[0].acceleration_m_s2 * sim.particles.mass_kg[0];
+               let f1 = sim.rates[1].acceleration_m_s2 * sim.particles.mass_kg[1];
+               prop_assert!((f0 + f1).norm() <= 1e-15 * f0.norm().max(1e-300));
+           }
 
-        #[test]
-        fn energy_drift_in_a_closed_box_is_small_and_falls_with_dt(seed in 0u64..1000) {
-            let jitter: Vec<(f64, f64)> = (0..17).map(|k| ((((k as u64 * 7 + seed) % 11) as f64) / 11.0 - 0.5, (((k as u64 * 5 + seed) % 13) as f64) / 13.0 - 0.5)).collect();
-            let velocity: Vec<(f64, f64)> = (0..13).map(|k| ((((k as u64 * 3 + seed) % 7) as f64) / 7.0 - 0.5, (((k as u64 * 2 + seed) % 5) as f64) / 5.0 - 0.5)).collect();
-            // The pair loop conserves energy exactly (test above), so the drift is the
-            // leapfrog's, and halving dt must cut it. (Not fourfold here: the random field
-            // shocks at once, and the viscosity's on/off switch at approach lowers the order.)
-            let drift = |cfl_scale: f64| {
-                let mut sim = box_2d(12, &jitter, &velocity);
-                sim.settings.cfl *= cfl_scale;
-                sim.settings.force_cfl *= cfl_scale;
-                let start = sim.energy_budget_j();
-                sim.run_until(0.02, |_| {}).unwrap();
-                ((sim.energy_budget_j() - start) / start).abs()
-            };
-            let (coarse, fine) = (drift(1.0), drift(0.5));
-            prop_assert!(coarse < 1e-3, "drift {coarse}");
-            prop_assert!(fine < coarse / 1.5, "drift {coarse} -> {fine} with dt / 2");
-        }
-    }
+           #[test]
+           fn energy_drift_in_a_closed_box_is_small_and_falls_with_dt(seed in 0u64..1000) {
+               let jitter: Vec<(f64, f64)> = (0..17).map(|k| ((((k as u64 * 7 + seed) % 11) as f64) / 11.0 - 0.5, (((k as u64 * 5 + seed) % 13) as f64) / 13.0 - 0.5)).collect();
+               let velocity: Vec<(f64, f64)> = (0..13).map(|k| ((((k as u64 * 3 + seed) % 7) as f64) / 7.0 - 0.5, (((k as u64 * 2 + seed) % 5) as f64) / 5.0 - 0.5)).collect();
+               // The pair loop conserves energy exactly (test above), so the drift is the
+               // leapfrog's, and halving dt must cut it. (Not fourfold here: the random field
+               // shocks at once, and the viscosity's on/off switch at approach lowers the order.)
+               let drift = |cfl_scale: f64| {
+                   let mut sim = box_2d(12, &jitter, &velocity);
+                   sim.settings.cfl *= cfl_scale;
+                   sim.settings.force_cfl *= cfl_scale;
+                   let start = sim.energy_budget_j();
+                   sim.run_until(0.02, |_| {}).unwrap();
+                   ((sim.energy_budget_j() - start) / start).abs()
+               };
+               let (coarse, fine) = (drift(1.0), drift(0.5));
+               prop_assert!(coarse < 1e-3, "drift {coarse}");
+               prop_assert!(fine < coarse / 1.5, "drift {coarse} -> {fine} with dt / 2");
+           }
+       }
 }

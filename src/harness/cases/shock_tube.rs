@@ -119,7 +119,10 @@ impl Tube {
         };
         let mut sim = Simulation::new(
             self.particles(&settings),
-            vec![Box::new(FluidModel { eos })],
+            vec![Box::new(FluidModel {
+                min_density_kg_m3: 0.0,
+                eos,
+            })],
             settings,
             mirrors,
             Vec::new(),

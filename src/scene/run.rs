@@ -1,0 +1,200 @@
+//! A scene in motion: the simulation with its jet inflow and its outflow, stepped to given times
+//! and observed by the written rules of `crate::morphology`. `rockjet run` and the jet cases of
+//! the harness share this loop.
+//!
+//! Observations (in 2-D per unit thickness of the half plane; in 3-D of the quarter):
+//! - failed rock: particles whose damage has reached 1 (the seed's cumulative failure count),
+//!   their volume m / rho, and the "fractured length", the largest depth below the original
+//!   surface of a failed particle (cracks included) outside the boundary zone;
+//! - debris: rock particles that have left the domain ([`Scene::outside`]), failed or not;
+//! - the pit by the intact-surface rule ([`crate::morphology::pit_profile`]) on bins of two
+//!   spacings (a crack one particle column wide is not a pit), out to the boundary zone, with
+//!   its measures (the W-index's axis zone is then r < 4 spacings);
+//!
+//! The boundary zone is the two spacings next to the block's side and bottom faces: the
+//! non-reflecting layer (one spacing) and its neighbours fail by the dashpot's own action (seen
+//! in the first 450 us runs), which says nothing about the jet.
+//! - the energy budget and the effective stress at the probes.
+
+use super::{JetInflow, Scene, SceneError, ROCK};
+use crate::morphology::{measure_pit, pit_profile, PitMeasures, RockPoint};
+use crate::sph::solver::Simulation;
+use crate::sph::SphError;
+use nalgebra::SVector;
+
+/// Spacings next to the side and bottom faces left out of the pit and the fractured length.
+const BOUNDARY_ZONE_SPACINGS: f64 = 2.0;
+
+/// What a run looks like at one time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation {
+    pub time_s: f64,
+    pub failed_count: usize,
+    /// Volume of the failed rock still in the domain [m^3, or m^2 per unit thickness in 2-D].
+    pub failed_volume_m3: f64,
+    /// Largest depth below the original surface of a failed particle [m].
+    pub fractured_length_m: f64,
+    /// Rock particles that have left the domain.
+    pub debris_count: usize,
+    pub pit: PitMeasures,
+    pub kinetic_energy_j: f64,
+    pub internal_energy_j: f64,
+    pub boundary_work_j: f64,
+    /// [`Simulation::energy_budget_j`]: constant for a conservative run [J].
+    pub energy_budget_j: f64,
+    /// Energy brought by the jet so far [J].
+    pub inflow_energy_j: f64,
+    /// Effective stress at each of the scene's probes [Pa].
+    pub probe_stress_pa: Vec<f64>,
+}
+
+/// A scene's simulation with its inflow.
+pub struct JetRun<const D: usize> {
+    pub sim: Simulation<D>,
+    pub inflow: JetInflow<D>,
+    scene: Scene,
+    rock_particles: usize,
+    /// Mass at the start, brought by the inflow, and removed by the outflow [kg] (not kept
+    /// across a checkpoint: a resumed run starts these at the restored state).
+    initial_mass_kg: f64,
+    inflow_mass_kg: f64,
+    removed_mass_kg: f64,
+}
+
+impl<const D: usize> JetRun<D> {
+    /// The scene's simulation at t = 0.
+    pub fn new(scene: &Scene) -> Result<Self, SceneError> {
+        let (sim, inflow) = scene.build::<D>()?;
+        let rock_particles = sim
+            .particles
+            .material
+            .iter()
+            .filter(|&&m| m == ROCK)
+            .count();
+        let initial_mass_kg = sim.particles.mass_kg.iter().sum();
+        Ok(Self {
+            sim,
+            inflow,
+            scene: scene.clone(),
+            rock_particles,
+            initial_mass_kg,
+            inflow_mass_kg: 0.0,
+            removed_mass_kg: 0.0,
+        })
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Steps to `time_s`, adding the jet's rows as they fall due and removing what leaves the
+    /// domain; `on_step` sees the simulation after every step (progress displays).
+    pub fn advance_to(
+        &mut self,
+        time_s: f64,
+        mut on_step: impl FnMut(&Simulation<D>),
+    ) -> Result<(), SphError> {
+        while self.sim.time_s() < time_s {
+            self.sim.step(time_s - self.sim.time_s())?;
+            if time_s - self.sim.time_s() < 1e-12 * time_s {
+                self.sim.set_time_s(time_s);
+            }
+            let rows = self.inflow.rows_due(self.sim.time_s());
+            if !rows.is_empty() {
+                self.inflow_mass_kg += rows.mass_kg.iter().sum::<f64>();
+                self.sim.add_particles(&rows)?;
+            }
+            let (scene, inflow) = (&self.scene, &self.inflow);
+            let p = &self.sim.particles;
+            self.removed_mass_kg += (0..p.len())
+                .filter(|&i| scene.outside(&p.position_m[i], inflow))
+                .map(|i| p.mass_kg[i])
+                .sum::<f64>();
+            self.sim.remove_particles(|x, _| scene.outside(x, inflow));
+            on_step(&self.sim);
+        }
+        Ok(())
+    }
+
+    /// |mass present + removed - initial - brought in| over the initial + brought in [-]: the
+    /// inflow's and outflow's bookkeeping (SPH masses never change), zero to rounding.
+    pub fn mass_balance_error(&self) -> f64 {
+        let present: f64 = self.sim.particles.mass_kg.iter().sum();
+        let expected = self.initial_mass_kg + self.inflow_mass_kg;
+        ((present + self.removed_mass_kg - expected) / expected).abs()
+    }
+
+    /// The rock's points for the morphology rules: distance from the axis, depth below the
+    /// original surface, failed or not.
+    fn rock_points(&self) -> Vec<RockPoint> {
+        let p = &self.sim.particles;
+        (0..p.len())
+            .filter(|&i| p.material[i] == ROCK)
+            .map(|i| RockPoint {
+                r_m: lateral(&p.position_m[i]),
+                depth_m: -p.position_m[i][D - 1],
+                failed: self.sim.damage(i) >= 1.0,
+            })
+            .collect()
+    }
+
+    /// Width of a pit bin: two spacings [m].
+    pub fn pit_bin_m(&self) -> f64 {
+        2.0 * self.spacing_m()
+    }
+
+    fn spacing_m(&self) -> f64 {
+        self.scene.run.spacing_mm * 1e-3
+    }
+
+    /// Largest distance from the axis outside the boundary zone [m].
+    fn inner_radius_m(&self) -> f64 {
+        0.5 * self.scene.rock.width_mm * 1e-3 - BOUNDARY_ZONE_SPACINGS * self.spacing_m()
+    }
+
+    /// depth(r) of the pit [m] on bins of [`JetRun::pit_bin_m`] out to the boundary zone.
+    pub fn pit_profile(&self) -> Vec<(f64, f64)> {
+        pit_profile(&self.rock_points(), self.pit_bin_m(), self.inner_radius_m())
+    }
+
+    /// The failed rock, the pit, the energy budget and the probes now.
+    pub fn observe(&self) -> Observation {
+        let p = &self.sim.particles;
+        let rock: Vec<usize> = (0..p.len()).filter(|&i| p.material[i] == ROCK).collect();
+        let failed: Vec<usize> = rock
+            .iter()
+            .copied()
+            .filter(|&i| self.sim.damage(i) >= 1.0)
+            .collect();
+        let dx = self.spacing_m();
+        let deepest = self.scene.rock.depth_mm * 1e-3 - BOUNDARY_ZONE_SPACINGS * dx;
+        Observation {
+            time_s: self.sim.time_s(),
+            failed_count: failed.len(),
+            failed_volume_m3: failed
+                .iter()
+                .map(|&i| p.mass_kg[i] / p.density_kg_m3[i])
+                .sum(),
+            fractured_length_m: failed
+                .iter()
+                .filter(|&&i| lateral(&p.position_m[i]) < self.inner_radius_m())
+                .map(|&i| -p.position_m[i][D - 1])
+                .filter(|&depth| depth < deepest)
+                .map(|depth| depth + 0.5 * dx)
+                .fold(0.0, f64::max),
+            debris_count: self.rock_particles - rock.len(),
+            pit: measure_pit(&self.pit_profile(), self.pit_bin_m()),
+            kinetic_energy_j: p.kinetic_energy_j(),
+            internal_energy_j: p.internal_energy_j(),
+            boundary_work_j: self.sim.boundary_work_j(),
+            energy_budget_j: self.sim.energy_budget_j(),
+            inflow_energy_j: self.sim.inflow_energy_j(),
+            probe_stress_pa: super::probe_stresses_pa(&self.sim, &self.scene.probes()),
+        }
+    }
+}
+
+/// Distance from the jet axis (the last axis points up).
+fn lateral<const D: usize>(x: &SVector<f64, D>) -> f64 {
+    x.rows(0, D - 1).norm()
+}

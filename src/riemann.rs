@@ -202,7 +202,7 @@ pub fn hugoniot_point<E: FluidEos>(
         energy_j_kg,
     };
     let (outer, _) = sample_of(eos, rest)?;
-    if !(pressure_pa > outer.pressure_pa) {
+    if pressure_pa.is_nan() || pressure_pa <= outer.pressure_pa {
         return Err(RiemannError::NoHugoniotState { pressure_pa });
     }
     let (star, speed) = shock(eos, outer, pressure_pa, Side::Right)?;

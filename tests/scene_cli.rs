@@ -79,7 +79,9 @@ fn run_writes_the_time_series_and_vtu_snapshots_with_their_arrays() {
         String::from_utf8_lossy(&out.stderr)
     );
     let series = std::fs::read_to_string(out_dir.join("time_series.csv")).unwrap();
-    assert!(series.starts_with("time_s,failed_count,failed_volume_m2,pit_depth_m,pit_width_m,"));
+    assert!(series.starts_with(
+        "time_s,failed_count,failed_volume_m2,fractured_length_m,debris_count,pit_depth_m,pit_width_m,pit_w_index,"
+    ));
     assert_eq!(series.lines().count(), 1 + 3, "rows at 0, 2 and 4 us");
     let vtu = std::fs::read_to_string(out_dir.join("snapshot_0002.vtu")).unwrap();
     for array in [

@@ -154,8 +154,10 @@ mod tests {
 
     #[test]
     fn co2_at_the_jet_state_has_a_nearly_linear_hugoniot() {
-        // CO2 at 842 kg/m^3 and 295 K (the 330 K, 60 MPa jet's exit): C sits near the fluid's
-        // sound speed and the line holds the real points within a few per cent.
+        // CO2 at 295 K, 10 MPa (near the 330 K, 60 MPa jet's exit): the real Hugoniot curves, so
+        // the line's intercept C lies above the sound speed c0 = 462 m/s (measured 497 m/s, 7.6 %)
+        // and the line holds the points to 2.4 %. The bounds, about twice those, fail a wrong
+        // Hugoniot (a sign error in the jump conditions moves C by far more) or a wrong fit.
         let co2 = FluidKind::Co2.fluid();
         let state = co2.state_tp(295.0, 10e6).unwrap();
         let real = RealFluid::direct(FluidKind::Co2);

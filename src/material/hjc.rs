@@ -731,6 +731,33 @@ mod tests {
     }
 
     #[test]
+    fn without_shear_when_failed_a_crushed_point_keeps_its_pressure_and_no_deviator() {
+        use crate::material::solid::ShearFreeWhenFailed;
+        let m = seed();
+        let strict = ShearFreeWhenFailed(m);
+        let (mut hjc_state, mut strict_state) = (HjcState::default(), HjcState::default());
+        // Tension to full damage, then compression with a hard shear trial.
+        for _ in 0..100 {
+            m.update(&step(-1e-3, 1e8, 1.0), &mut hjc_state);
+            strict.update(&step(-1e-3, 1e8, 1.0), &mut strict_state);
+        }
+        assert_eq!(hjc_state.damage, 1.0);
+        let loaded = step(0.01, 5e8, 1.0);
+        let residual = m.update(&loaded, &mut hjc_state);
+        let failed = strict.update(&loaded, &mut strict_state);
+        assert!(residual.deviator_scale > 0.0, "HJC keeps B P*^N");
+        assert_eq!(failed.deviator_scale, 0.0);
+        assert_eq!(failed.pressure_pa, residual.pressure_pa);
+        assert!(failed.pressure_pa > 0.0);
+        // Before failure the two agree.
+        let fresh = step(0.001, 1e7, 1.0);
+        assert_eq!(
+            m.update(&fresh, &mut HjcState::default()),
+            strict.update(&fresh, &mut HjcState::default())
+        );
+    }
+
+    #[test]
     fn fully_damaged_strength_is_b_p_star_to_the_n_only() {
         let m = seed();
         for pressure in [1e6, 48e6, 200e6] {

@@ -96,6 +96,52 @@ pub trait SolidMaterial: Sync {
     }
 }
 
+/// A solid that carries no shear once fully damaged (D = 1), the failure rule of issue 7:
+/// a failed particle keeps the inner model's pressure (compression; the inner model cuts tension)
+/// and loses its deviator, where HJC alone would keep the residual strength B P*^N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShearFreeWhenFailed<S>(pub S);
+
+impl<S: SolidMaterial> SolidMaterial for ShearFreeWhenFailed<S> {
+    type State = S::State;
+
+    fn reference_density_kg_m3(&self) -> f64 {
+        self.0.reference_density_kg_m3()
+    }
+
+    fn shear_modulus_pa(&self) -> f64 {
+        self.0.shear_modulus_pa()
+    }
+
+    fn bulk_modulus_pa(&self, state: &Self::State) -> f64 {
+        self.0.bulk_modulus_pa(state)
+    }
+
+    fn update(&self, step: &SolidStep, state: &mut Self::State) -> SolidResponse {
+        let response = self.0.update(step, state);
+        if self.0.damage(state) >= 1.0 {
+            SolidResponse {
+                deviator_scale: 0.0,
+                ..response
+            }
+        } else {
+            response
+        }
+    }
+
+    fn damage(&self, state: &Self::State) -> f64 {
+        self.0.damage(state)
+    }
+
+    fn plastic_strain(&self, state: &Self::State) -> f64 {
+        self.0.plastic_strain(state)
+    }
+
+    fn plastic_volumetric_strain(&self, state: &Self::State) -> f64 {
+        self.0.plastic_volumetric_strain(state)
+    }
+}
+
 /// Radial return of a von Mises trial stress with linear hardening over the step (Simo & Hughes
 /// 1998, Computational Inelasticity, box 3.1): with trial sigma_eq `trial_pa` and yield stress
 /// `yield_pa` at the start of the step, d eps_p = (trial - yield) / (3 G + H) and the deviator

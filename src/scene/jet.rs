@@ -29,8 +29,9 @@ use nalgebra::SVector;
 
 /// Hugoniot points of the `gruneisen-fitted` set.
 const FIT_POINTS: usize = 16;
-/// Nodes of the `tabulated` jet's table in e (twice as many in ln rho, which spans 32x): the
-/// bicubic table's p error is 3.6e-8 at 129^2 nodes over the jet states (`eos-table` case).
+/// Half the nodes of the `tabulated` jet's table in each of ln rho and e: the bicubic table's p
+/// error is 3.6e-8 at 129^2 nodes over the jet states (`eos-table` case); the jet's table spans
+/// about 2.5 times as much in each, hence twice the nodes.
 const TABLE_NODES: usize = 129;
 
 /// The jet fluid's EOS as the SPH run uses it.
@@ -93,16 +94,17 @@ impl JetFluid {
             }
             JetEos::Tabulated => {
                 // Density from 1/20 of the exit's (the splash cavitates and flashes: liquid CO2
-                // that leaves at 295 K boils below ~6 MPa and expands into the dome) to 1.6
-                // times it (above the rigid-wall stop of the jets here); energy from 50 kJ/kg below
-                // the exit's to 200 kJ/kg above it (room for shock and artificial-viscosity heat).
+                // that leaves at 295 K boils below ~6 MPa and expands into the dome) to twice it
+                // (the first impact's SPH spike reached 1.6 times at 360 K); energy from 50 kJ/kg
+                // below the exit's to 600 kJ/kg above it (the artificial viscosity heats splash
+                // particles by more than 200 kJ/kg within 300 us).
                 let range = TableRange {
                     rho_min_kg_m3: 0.05 * exit.rho_kg_m3,
-                    rho_max_kg_m3: 1.6 * exit.rho_kg_m3,
+                    rho_max_kg_m3: 2.0 * exit.rho_kg_m3,
                     e_min_j_kg: exit_energy_j_kg - 50e3,
-                    e_max_j_kg: exit_energy_j_kg + 200e3,
+                    e_max_j_kg: exit_energy_j_kg + 600e3,
                     n_rho: 2 * TABLE_NODES,
-                    n_e: TABLE_NODES,
+                    n_e: 2 * TABLE_NODES,
                 };
                 let table =
                     EosTable::build(fluid.fluid(), range).map_err(|e| build(e.to_string()))?;

@@ -24,6 +24,7 @@ use crate::eos::FluidKind;
 use crate::kernel::KernelKind;
 use crate::material::gruneisen::GruneisenParameters;
 use crate::material::hjc::{Hjc, HjcParameters};
+use crate::material::solid::ShearFreeWhenFailed;
 use crate::nozzle::{Bore, Formulation, Friction, Inlet, Nozzle, NozzleFlow};
 use crate::sph::boundary::{MirrorKind, MirrorPlane, NonReflecting};
 use crate::sph::model::{MaterialModel, SolidModel};
@@ -133,6 +134,19 @@ pub struct Rock {
     /// HJC parameters overriding the seed's Table 2 (SI names of `HjcParameters`).
     #[serde(default)]
     pub hjc: HjcParameters,
+    /// What a fully damaged particle keeps: `hjc-residual` (HJC's B P*^N, the seed's) or `none`
+    /// (pressure only: `ShearFreeWhenFailed`).
+    #[serde(default)]
+    pub failed_strength: FailedStrength,
+}
+
+/// The shear strength of fully damaged rock.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FailedStrength {
+    #[default]
+    HjcResidual,
+    None,
 }
 
 fn default_rock_width_mm() -> f64 {
@@ -540,8 +554,11 @@ impl Scene {
         for j in 0..INLET_ROWS {
             p.extend(&inflow.row(self.jet.standoff_mm * 1e-3 + (j as f64 + 0.5) * dx));
         }
-        let materials: Vec<Box<dyn MaterialModel<D>>> =
-            vec![Box::new(SolidModel::new(hjc)), jet.material()];
+        let rock: Box<dyn MaterialModel<D>> = match self.rock.failed_strength {
+            FailedStrength::HjcResidual => Box::new(SolidModel::new(hjc)),
+            FailedStrength::None => Box::new(SolidModel::new(ShearFreeWhenFailed(hjc))),
+        };
+        let materials = vec![rock, jet.material()];
         let n = &self.numerics;
         let settings = SphSettings {
             kernel: n.kernel,
@@ -750,6 +767,25 @@ eos = "seed-table1"
     }
 
     #[test]
+    fn every_jet_eos_enters_at_zero_sph_pressure_with_its_own_density() {
+        let exit = Scene::from_toml(QUICK).unwrap().nozzle_flow().unwrap().exit;
+        for (eos, density) in [
+            ("seed-table1", 1112.0),
+            ("gruneisen-fitted", exit.state.rho_kg_m3),
+            ("tabulated", exit.state.rho_kg_m3),
+        ] {
+            let text = QUICK.replace("seed-table1", eos);
+            let (sim, inflow) = Scene::from_toml(&text).unwrap().build::<2>().unwrap();
+            assert_eq!(inflow.density_kg_m3, density, "{eos}");
+            let p = &sim.particles;
+            for i in (0..p.len()).filter(|&i| p.material[i] == JET) {
+                // The table's p error is ~4e-8 of 10 MPa; the Grüneisen sets give 0 exactly.
+                assert!(p.pressure_pa[i].abs() < 10.0, "{eos}: {}", p.pressure_pa[i]);
+            }
+        }
+    }
+
+    #[test]
     fn bad_values_and_unbuilt_options_are_typed_errors() {
         let text = QUICK.replace("spacing_mm = 1.0", "spacing_mm = -1.0");
         assert!(matches!(
@@ -770,10 +806,16 @@ eos = "seed-table1"
                 ..
             })
         ));
-        let text = QUICK.replace("eos = \"seed-table1\"", "eos = \"tabulated\"");
+        let text = QUICK.replace(
+            "eos = \"seed-table1\"",
+            "eos = \"seed-table1\"\ntension_limit_mpa = -1.0",
+        );
         assert!(matches!(
             Scene::from_toml(&text),
-            Err(SceneError::Unsupported { key: "jet.eos", .. })
+            Err(SceneError::Invalid {
+                key: "jet.tension_limit_mpa",
+                ..
+            })
         ));
         let text = QUICK.replace("dimension = 2", "dimension = 4");
         assert!(matches!(

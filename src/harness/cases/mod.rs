@@ -4,6 +4,7 @@ mod elastic_wave;
 mod eos_coolprop;
 mod eos_table;
 mod hjc_material_point;
+mod jet;
 mod kernel_normalisation;
 mod nozzle;
 mod riemann_gruneisen;
@@ -25,5 +26,9 @@ pub fn all() -> Vec<Box<dyn Case>> {
         Box::new(riemann_gruneisen::RiemannGruneisen),
         Box::new(elastic_wave::ElasticWave),
         Box::new(taylor_bar::TaylorBar),
+        Box::new(jet::JetTemperatureSweep),
+        Box::new(jet::JetScco2VsWater),
+        Box::new(jet::JetDamageStages),
+        Box::new(jet::SeedClaims),
     ]
 }

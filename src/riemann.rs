@@ -329,17 +329,42 @@ impl ExactRiemann {
         ]
         .into_iter()
         .fold(0.0, f64::max);
+        // Above p_max: widen until g >= 0; where the EOS gives out (a shock beyond its range),
+        // halve back between the last defined pressure and the lowest failing one.
         let (mut lo, mut hi) = (p_min, p_max);
+        let (mut defined, mut ceiling) = (p_max, f64::INFINITY);
         let mut widen = scale;
-        while !matches!(g(hi), Some(v) if v >= 0.0) {
-            hi += widen;
-            widen *= 2.0;
-            if widen > 1e12 * scale {
-                return Err(RiemannError::NoStarPressure {
-                    low_pa: lo,
-                    high_pa: hi,
-                });
+        let mut found = false;
+        for _ in 0..400 {
+            match g(hi) {
+                Some(v) if v >= 0.0 => {
+                    found = true;
+                    break;
+                }
+                Some(_) => {
+                    defined = hi;
+                    let next = hi + widen;
+                    widen *= 2.0;
+                    hi = if next < ceiling {
+                        next
+                    } else {
+                        0.5 * (hi + ceiling)
+                    };
+                }
+                None => {
+                    ceiling = hi;
+                    hi = 0.5 * (defined + hi);
+                }
             }
+            if widen > 1e12 * scale {
+                break;
+            }
+        }
+        if !found {
+            return Err(RiemannError::NoStarPressure {
+                low_pa: lo,
+                high_pa: hi,
+            });
         }
         // Below p_min both waves are rarefactions. Step down until g < 0; where the EOS gives out
         // (the isentrope cannot reach the pressure), halve the step back towards the last point.
@@ -588,6 +613,28 @@ mod tests {
             );
             assert!(sol.star_velocity_m_s().abs() < 1e-6);
         }
+    }
+
+    #[test]
+    fn a_bracket_beyond_the_eos_range_is_pulled_back() {
+        // Water at 330 K, 10 MPa meeting at +-300 m/s: the first bracket (p_max + rho c^2,
+        // 2.3 GPa) lies beyond IAPWS-95's reach, where no Hugoniot state exists; the search halves
+        // back and finds p*, whose Hugoniot point moves at exactly the columns' 300 m/s.
+        use crate::eos::FluidKind;
+        use crate::material::real_fluid::RealFluid;
+        let water = RealFluid::direct(FluidKind::Water);
+        let s = FluidKind::Water.fluid().state_tp(330.0, 10e6).unwrap();
+        let column = |velocity_m_s| Primitive {
+            density_kg_m3: s.rho_kg_m3,
+            velocity_m_s,
+            energy_j_kg: s.e_j_kg,
+        };
+        let star = ExactRiemann::solve(&water, column(300.0), column(-300.0))
+            .unwrap()
+            .star_pressure_pa();
+        let behind = hugoniot_point(&water, s.rho_kg_m3, s.e_j_kg, star).unwrap();
+        assert!((behind.particle_velocity_m_s / 300.0 - 1.0).abs() < 1e-9);
+        assert!(star > 6e8 && star < 7e8, "{star}");
     }
 
     #[test]

@@ -3,6 +3,7 @@
 mod elastic_wave;
 mod eos_coolprop;
 mod eos_table;
+mod gruneisen_fit;
 mod hjc_material_point;
 mod jet;
 mod kernel_normalisation;
@@ -24,6 +25,7 @@ pub fn all() -> Vec<Box<dyn Case>> {
         Box::new(nozzle::NozzleCase),
         Box::new(sod::Sod),
         Box::new(riemann_gruneisen::RiemannGruneisen),
+        Box::new(gruneisen_fit::GruneisenFit),
         Box::new(elastic_wave::ElasticWave),
         Box::new(taylor_bar::TaylorBar),
         Box::new(jet::JetTemperatureSweep),

@@ -4,7 +4,8 @@
 //!
 //! Observations (in 2-D per unit thickness of the half plane; in 3-D of the quarter):
 //! - failed rock: particles whose damage has reached 1 (the seed's cumulative failure count),
-//!   their volume m / rho, and the "fractured length", the largest depth below the original
+//!   their volume at the rock's reference density, m / rho0 (a failed particle pulled apart has
+//!   a density near zero, and m / rho would count it as a cavern), and the "fractured length", the largest depth below the original
 //!   surface of a failed particle (cracks included) outside the boundary zone;
 //! - debris: rock particles that have left the domain ([`Scene::outside`]), failed or not;
 //! - the pit by the intact-surface rule ([`crate::morphology::pit_profile`]) on bins of two
@@ -30,7 +31,8 @@ const BOUNDARY_ZONE_SPACINGS: f64 = 2.0;
 pub struct Observation {
     pub time_s: f64,
     pub failed_count: usize,
-    /// Volume of the failed rock still in the domain [m^3, or m^2 per unit thickness in 2-D].
+    /// Volume of the failed rock still in the domain at its reference density [m^3, or m^2 per
+    /// unit thickness in 2-D].
     pub failed_volume_m3: f64,
     /// Largest depth below the original surface of a failed particle [m].
     pub fractured_length_m: f64,
@@ -173,7 +175,7 @@ impl<const D: usize> JetRun<D> {
             failed_count: failed.len(),
             failed_volume_m3: failed
                 .iter()
-                .map(|&i| p.mass_kg[i] / p.density_kg_m3[i])
+                .map(|&i| p.mass_kg[i] / self.scene.rock.hjc.density_kg_m3)
                 .sum(),
             fractured_length_m: failed
                 .iter()

@@ -4,7 +4,9 @@
 //!
 //! - Pit profile (the intact-surface rule): the pit is the rock that can be washed out, the
 //!   material above the first intact point. Rock points are binned by their distance r from the
-//!   jet axis in bins of the particle spacing dx. In a bin with an intact point, depth(r) =
+//!   jet axis in bins of a width the caller picks, at least the particle spacing dx (two
+//!   spacings keep a crack one particle column wide from reading as a pit). In a bin with an
+//!   intact point, depth(r) =
 //!   max(0, d_intact - dx/2) with d_intact the depth of the shallowest intact point (lattice rows
 //!   sit at (j + 1/2) dx, so an undamaged block reads 0 and a failed top layer of n rows reads
 //!   n dx); cracks and spall below intact rock do not count. A depth under dx/2 reads 0 (less
@@ -38,6 +40,10 @@
 use nalgebra::{Matrix4, Vector4};
 use std::f64::consts::{FRAC_PI_2, PI};
 
+/// Most bins a pit profile may have (a spacing typed in m instead of mm stays an error, not an
+/// allocation failure).
+pub const MAX_BINS: usize = 1 << 20;
+
 /// W-index at or above which a pit is W-shaped.
 pub const W_THRESHOLD: f64 = 1.2;
 /// W-index at or below which a pit is V-shaped.
@@ -65,13 +71,23 @@ pub struct RockPoint {
 }
 
 /// depth(r) [m] by the intact-surface rule (module doc), as (bin centre r [m], depth [m]) on
-/// `ceil(radius_m / bin_m)` bins of `bin_m` [m] (the particle spacing) from the axis; points at
-/// r >= `radius_m` [m], at r < 0 or with a non-finite value are skipped. A `bin_m` or `radius_m`
-/// that is not finite and positive gives an empty profile.
-pub fn pit_profile(points: &[RockPoint], bin_m: f64, radius_m: f64) -> Vec<(f64, f64)> {
-    if !(bin_m.is_finite() && bin_m > 0.0 && radius_m.is_finite() && radius_m > 0.0) {
+/// `ceil(radius_m / bin_m)` bins of `bin_m` [m] from the axis; the half-row rules use the
+/// particle spacing `spacing_m` [m] (dx of the module doc; bins may be wider than a spacing).
+/// Points at r >= `radius_m` [m], at r < 0 or with a non-finite value are skipped. A length that
+/// is not finite and positive, or more than [`MAX_BINS`] bins, gives an empty profile.
+pub fn pit_profile(
+    points: &[RockPoint],
+    spacing_m: f64,
+    bin_m: f64,
+    radius_m: f64,
+) -> Vec<(f64, f64)> {
+    let positive = |x: f64| x.is_finite() && x > 0.0;
+    if !(positive(spacing_m) && positive(bin_m) && positive(radius_m))
+        || radius_m / bin_m > MAX_BINS as f64
+    {
         return Vec::new();
     }
+    let dx = spacing_m;
     let bins = (radius_m / bin_m).ceil().max(1.0) as usize;
     // Per bin: the shallowest intact depth and the deepest failed depth.
     let mut intact = vec![f64::INFINITY; bins];
@@ -83,7 +99,7 @@ pub fn pit_profile(points: &[RockPoint], bin_m: f64, radius_m: f64) -> Vec<(f64,
         let k = ((p.r_m / bin_m) as usize).min(bins - 1);
         if p.failed {
             failed[k] = failed[k].max(p.depth_m);
-        } else if p.depth_m >= -0.5 * bin_m {
+        } else if p.depth_m >= -0.5 * dx {
             intact[k] = intact[k].min(p.depth_m);
         }
     }
@@ -92,10 +108,10 @@ pub fn pit_profile(points: &[RockPoint], bin_m: f64, radius_m: f64) -> Vec<(f64,
         .zip(&failed)
         .map(|(&i, &f)| {
             if i.is_finite() {
-                let removed = i - 0.5 * bin_m;
-                Some(if removed < 0.5 * bin_m { 0.0 } else { removed })
+                let removed = i - 0.5 * dx;
+                Some(if removed < 0.5 * dx { 0.0 } else { removed })
             } else if f.is_finite() {
-                Some((f + 0.5 * bin_m).max(0.0))
+                Some((f + 0.5 * dx).max(0.0))
             } else {
                 None
             }
@@ -194,6 +210,8 @@ pub struct RimModes {
 /// Why no rim modes exist.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum RimError {
+    #[error("{0} sectors are more than the {max} a rim needs", max = MAX_BINS)]
+    TooManySectors(usize),
     #[error("no surface pit point with finite coordinates")]
     NoPoints,
     #[error("the rim needs at least one sector")]
@@ -223,6 +241,9 @@ pub fn rim_modes(
 ) -> Result<RimModes, RimError> {
     if sectors == 0 {
         return Err(RimError::NoSectors);
+    }
+    if sectors > MAX_BINS {
+        return Err(RimError::TooManySectors(sectors));
     }
     let full_sectors = if quarter {
         sectors.saturating_mul(4)
@@ -418,7 +439,7 @@ mod tests {
     fn an_undamaged_block_has_no_pit() {
         let dx = 0.5e-3;
         let block = lattice(30, 60, dx, |_, _| true, |_, _| false);
-        let profile = pit_profile(&block, dx, 15e-3);
+        let profile = pit_profile(&block, dx, dx, 15e-3);
         assert_eq!(profile.len(), 30);
         assert_depths(&depths(&profile), &[0.0; 30], dx);
         assert!((profile[3].0 - 3.5 * dx).abs() < 1e-15);
@@ -430,21 +451,43 @@ mod tests {
         // the surface, it still has no pit.
         let mut dented = block.clone();
         dented.iter_mut().for_each(|p| p.depth_m += 0.2 * dx);
-        assert_depths(&depths(&pit_profile(&dented, dx, 15e-3)), &[0.0; 30], dx);
+        assert_depths(
+            &depths(&pit_profile(&dented, dx, dx, 15e-3)),
+            &[0.0; 30],
+            dx,
+        );
         let mut chunk = lattice(30, 60, dx, |_, _| true, |_, j| j < 2);
         chunk.push(RockPoint {
             r_m: 0.25 * dx,
             depth_m: -3.0 * dx,
             failed: false,
         });
-        assert!((depths(&pit_profile(&chunk, dx, 15e-3))[0] - 2.0 * dx).abs() < 1e-12 * dx);
+        assert!((depths(&pit_profile(&chunk, dx, dx, 15e-3))[0] - 2.0 * dx).abs() < 1e-12 * dx);
+    }
+
+    #[test]
+    fn bins_of_two_spacings_keep_the_half_row_rules_of_one_spacing() {
+        let dx = 0.5e-3;
+        // Three failed rows over columns 0-5, and column 8 failed from top to bottom (a crack).
+        let block = lattice(20, 20, dx, |_, _| true, |i, j| (i < 6 && j < 3) || i == 8);
+        let wide = depths(&pit_profile(&block, dx, 2.0 * dx, 10e-3));
+        // Bins 0-2 (columns 0-5) read 3 dx, as with bins of one spacing; bin 4 holds the crack
+        // and the intact column 9, whose top is the surface: no pit.
+        assert_depths(
+            &wide,
+            &[3.0, 3.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            dx,
+        );
+        // With bins of one spacing the crack's column reads the whole block.
+        let narrow = depths(&pit_profile(&block, dx, dx, 10e-3));
+        assert!((narrow[8] - 20.0 * dx).abs() < 1e-12 * dx);
     }
 
     #[test]
     fn a_failed_top_layer_of_three_rows_is_three_spacings_deep() {
         let dx = 0.5e-3;
         let block = lattice(10, 20, dx, |_, _| true, |_, j| j < 3);
-        assert_depths(&depths(&pit_profile(&block, dx, 5e-3)), &[3.0; 10], dx);
+        assert_depths(&depths(&pit_profile(&block, dx, dx, 5e-3)), &[3.0; 10], dx);
     }
 
     #[test]
@@ -459,7 +502,7 @@ mod tests {
             |_, _| true,
             |i, j| (j >= 1 && (i == 4 || i == 10 + j / 3)) || j >= 55,
         );
-        let profile = pit_profile(&block, dx, 15e-3);
+        let profile = pit_profile(&block, dx, dx, 15e-3);
         assert_depths(&depths(&profile), &[0.0; 30], dx);
         // The old rule would have read the spall's 29.75 mm; here there is no pit.
         assert_eq!(measure_pit(&profile, dx).shape, PitShape::NoPit);
@@ -472,7 +515,7 @@ mod tests {
         // failed above row 4, intact below: 4 dx.
         let block = lattice(8, 8, dx, |_, _| true, |i, j| i == 2 || (i == 5 && j < 4));
         assert_depths(
-            &depths(&pit_profile(&block, dx, 8e-3)),
+            &depths(&pit_profile(&block, dx, dx, 8e-3)),
             &[0.0, 0.0, 8.0, 0.0, 0.0, 4.0, 0.0, 0.0],
             dx,
         );
@@ -497,12 +540,12 @@ mod tests {
             },
         );
         assert_depths(
-            &depths(&pit_profile(&block, dx, 12e-3)),
+            &depths(&pit_profile(&block, dx, dx, 12e-3)),
             &[1.0, 1.0, 0.0, 2.0, 5.0, 5.0, 5.0, 0.0, 0.0, 3.0, 0.0, 0.0],
             dx,
         );
         // No points at all: no pit.
-        assert_depths(&depths(&pit_profile(&[], dx, 3e-3)), &[0.0; 3], dx);
+        assert_depths(&depths(&pit_profile(&[], dx, dx, 3e-3)), &[0.0; 3], dx);
     }
 
     #[test]
@@ -527,10 +570,11 @@ mod tests {
                 });
             }
         }
-        assert_depths(&depths(&pit_profile(&block, dx, 4e-3)), &[0.0; 4], dx);
-        assert!(pit_profile(&block, 0.0, 4e-3).is_empty());
-        assert!(pit_profile(&block, f64::NAN, 4e-3).is_empty());
-        assert!(pit_profile(&block, dx, -1.0).is_empty());
+        assert_depths(&depths(&pit_profile(&block, dx, dx, 4e-3)), &[0.0; 4], dx);
+        assert!(pit_profile(&block, dx, 0.0, 4e-3).is_empty());
+        assert!(pit_profile(&block, f64::NAN, dx, 4e-3).is_empty());
+        assert!(pit_profile(&block, dx, dx, -1.0).is_empty());
+        assert!(pit_profile(&block, dx, 1e-12, 4e-3).is_empty());
     }
 
     #[test]
@@ -538,7 +582,7 @@ mod tests {
         let dx = 0.5e-3;
         // V: column i failed through its top 20 - i rows, 10 mm on the axis, shallower outward.
         let v = lattice(30, 60, dx, |_, _| true, |i, j| j + i < 20);
-        let m = measure_pit(&pit_profile(&v, dx, 15e-3), dx);
+        let m = measure_pit(&pit_profile(&v, dx, dx, 15e-3), dx);
         assert_eq!(m.shape, PitShape::V);
         assert!((m.depth_max_m - 10e-3).abs() < 1e-15);
         // W: 5 mm on the axis (columns 0, 1: 10 rows), 8 mm at r in [3, 3.5) mm (column 6: 16
@@ -550,7 +594,7 @@ mod tests {
             _ => 0,
         };
         let w = lattice(30, 60, dx, |_, _| true, |i, j| j < rows(i));
-        let m = measure_pit(&pit_profile(&w, dx, 15e-3), dx);
+        let m = measure_pit(&pit_profile(&w, dx, dx, 15e-3), dx);
         assert_eq!(m.shape, PitShape::W);
         assert!((m.w_index - 1.6).abs() < 1e-12);
         assert!((m.depth_on_axis_m - 5e-3).abs() < 1e-15);
@@ -575,7 +619,7 @@ mod tests {
                 }
             },
         );
-        let m = measure_pit(&pit_profile(&u, dx, 15e-3), dx);
+        let m = measure_pit(&pit_profile(&u, dx, dx, 15e-3), dx);
         assert_eq!(m.shape, PitShape::Undecided);
     }
 
@@ -667,6 +711,10 @@ mod tests {
     fn rim_errors_are_typed() {
         let points = rim(100, FRAC_PI_2, |_| 1.0);
         assert_eq!(rim_modes(&[], 8, true, 4), Err(RimError::NoPoints));
+        assert_eq!(
+            rim_modes(&points, usize::MAX, false, 4),
+            Err(RimError::TooManySectors(usize::MAX))
+        );
         assert_eq!(
             rim_modes(&[(f64::NAN, 1.0)], 8, true, 4),
             Err(RimError::NoPoints)

@@ -7,8 +7,12 @@
 //! - `gruneisen-fitted`: the set fitted to the real fluid's Hugoniot at the nozzle's exit state
 //!   (`crate::material::gruneisen_fit`), at the exit density, e measured from the exit's;
 //! - `tabulated`: the real fluid's (rho, e) table (`crate::eos::table`) at the exit state,
-//!   with the pressure measured from the outlet pressure (`GaugePressure`), so that the jet leaves
-//!   the nozzle at zero SPH pressure as in the Grüneisen choices.
+//!   with the pressure measured from the exit pressure (`GaugePressure`; the outlet's, or higher
+//!   when the nozzle chokes), so that the jet leaves the nozzle at zero SPH pressure as in the
+//!   Grüneisen choices. The energy equation then does the work of the gauge pressure, not the
+//!   absolute one: a particle's e is off by p_exit (1/rho - 1/rho_exit), about +12 kJ/kg at the
+//!   density floor and -4 kJ/kg at 1.6 rho_exit for 10 MPa (a few kelvin, 1-2 % of the impact
+//!   pressure). Fixing it needs the ambient in the energy equation; not done.
 //!
 //! Every choice holds at most `jet.tension_limit_mpa` of tension below the ambient (default 0:
 //! a splash separates rather than pulls, the pressure cutoff of hydrocode fluids,
@@ -93,13 +97,13 @@ impl JetFluid {
                 Ok(jet)
             }
             JetEos::Tabulated => {
-                // Density from 1/20 of the exit's (the splash cavitates and flashes: liquid CO2
-                // that leaves at 295 K boils below ~6 MPa and expands into the dome) to twice it
-                // (the first impact's SPH spike reached 1.6 times at 360 K); energy from 50 kJ/kg
+                // Density from below the density floor (half the exit's; the splash cavitates:
+                // liquid CO2 that leaves at 295 K boils below ~6 MPa) to twice the exit's (the
+                // first impact's SPH spike reached 1.6 times at 360 K); energy from 50 kJ/kg
                 // below the exit's to 600 kJ/kg above it (the artificial viscosity heats splash
                 // particles by more than 200 kJ/kg within 300 us).
                 let range = TableRange {
-                    rho_min_kg_m3: 0.05 * exit.rho_kg_m3,
+                    rho_min_kg_m3: 0.45 * exit.rho_kg_m3,
                     rho_max_kg_m3: 2.0 * exit.rho_kg_m3,
                     e_min_j_kg: exit_energy_j_kg - 50e3,
                     e_max_j_kg: exit_energy_j_kg + 600e3,

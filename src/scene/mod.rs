@@ -311,6 +311,9 @@ pub fn particle_steps_per_s(dimension: u8) -> f64 {
     }
 }
 
+/// Jet radius in spacings up to which a row's particles are counted one by one.
+const MAX_EXACT_ROW: usize = 4096;
+
 /// Bytes per particle at the peak of a step, measured by `benches/sph.rs` (785-869 B in 3-D; the
 /// 2-D figure is lower, so this bounds it).
 const BYTES_PER_PARTICLE: f64 = 900.0;
@@ -444,12 +447,22 @@ impl Scene {
 
     fn counts(&self, jet_velocity_m_s: f64) -> (usize, usize) {
         let dx = self.run.spacing_mm * 1e-3;
-        let cells = |length_m: f64| (length_m / dx).round().max(1.0) as usize;
-        let lateral = cells(0.5 * self.rock.width_mm * 1e-3).pow(self.run.dimension as u32 - 1);
-        let rock = lateral * cells(self.rock.depth_mm * 1e-3);
+        // Saturating: a spacing typed far too small must reach the memory check, not overflow.
+        let cells = |length_m: f64| (length_m / dx).round().clamp(1.0, 1e15) as usize;
+        let lateral =
+            cells(0.5 * self.rock.width_mm * 1e-3).saturating_pow(self.run.dimension as u32 - 1);
+        let rock = lateral.saturating_mul(cells(self.rock.depth_mm * 1e-3));
         let radius = self.jet.radius_mm * 1e-3;
         let n = (radius / dx).ceil() as usize;
-        let per_row = if self.run.dimension == 2 {
+        let per_row = if n > MAX_EXACT_ROW {
+            // Beyond any scene that fits in memory: the row's area in cells.
+            let cells_across = radius / dx;
+            if self.run.dimension == 2 {
+                cells_across as usize
+            } else {
+                (0.25 * std::f64::consts::PI * cells_across * cells_across).min(1e15) as usize
+            }
+        } else if self.run.dimension == 2 {
             (0..n).filter(|&i| (i as f64 + 0.5) * dx < radius).count()
         } else {
             (0..n * n)
@@ -459,7 +472,8 @@ impl Scene {
                 })
                 .count()
         };
-        let jet = per_row * (INLET_ROWS + cells(self.column_length_m(jet_velocity_m_s)));
+        let jet =
+            per_row.saturating_mul(INLET_ROWS + cells(self.column_length_m(jet_velocity_m_s)));
         (rock, jet)
     }
 
@@ -468,7 +482,7 @@ impl Scene {
         let flow = self.nozzle_flow()?;
         let u = flow.exit.u_m_s;
         let (rock, jet) = self.counts(u);
-        let memory = (rock + jet) as f64 * BYTES_PER_PARTICLE;
+        let memory = (rock as f64 + jet as f64) * BYTES_PER_PARTICLE;
         let limit = self.run.memory_limit_gib * (1u64 << 30) as f64;
         if memory > limit {
             return Err(SceneError::TooBig {

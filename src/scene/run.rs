@@ -3,19 +3,21 @@
 //! the harness share this loop.
 //!
 //! Observations (in 2-D per unit thickness of the half plane; in 3-D of the quarter):
-//! - failed rock: particles whose damage has reached 1 (the seed's cumulative failure count),
+//! - failed rock: particles whose damage has reached 1 (the seed's cumulative failure count);
 //!   their volume at the rock's reference density, m / rho0 (a failed particle pulled apart has
-//!   a density near zero, and m / rho would count it as a cavern), and the "fractured length", the largest depth below the original
-//!   surface of a failed particle (cracks included) outside the boundary zone;
+//!   a density near zero, and m / rho would count it as a cavern); the "fractured length", the
+//!   largest depth below the original surface of a failed particle's lower edge (cracks
+//!   included) outside the boundary zone;
 //! - debris: rock particles that have left the domain ([`Scene::outside`]), failed or not;
 //! - the pit by the intact-surface rule ([`crate::morphology::pit_profile`]) on bins of two
 //!   spacings (a crack one particle column wide is not a pit), out to the boundary zone, with
 //!   its measures (the W-index's axis zone is then r < 4 spacings);
+//! - the energy budget and the effective stress at the probes.
 //!
 //! The boundary zone is the two spacings next to the block's side and bottom faces: the
 //! non-reflecting layer (one spacing) and its neighbours fail by the dashpot's own action (seen
-//! in the first 450 us runs), which says nothing about the jet.
-//! - the energy budget and the effective stress at the probes.
+//! in the first 450 us runs), which says nothing about the jet. The failed count and volume
+//! include it (they are the seed's whole-block totals).
 
 use super::{JetInflow, Scene, SceneError, ROCK};
 use crate::morphology::{measure_pit, pit_profile, PitMeasures, RockPoint};
@@ -34,7 +36,8 @@ pub struct Observation {
     /// Volume of the failed rock still in the domain at its reference density [m^3, or m^2 per
     /// unit thickness in 2-D].
     pub failed_volume_m3: f64,
-    /// Largest depth below the original surface of a failed particle [m].
+    /// Largest depth below the original surface of a failed particle's lower edge (its
+    /// centre's depth + dx/2), outside the boundary zone [m].
     pub fractured_length_m: f64,
     /// Rock particles that have left the domain.
     pub debris_count: usize,
@@ -44,8 +47,12 @@ pub struct Observation {
     pub boundary_work_j: f64,
     /// [`Simulation::energy_budget_j`]: constant for a conservative run [J].
     pub energy_budget_j: f64,
-    /// Energy brought by the jet so far [J].
+    /// Energy brought by the jet so far, kinetic + m e [J].
     pub inflow_energy_j: f64,
+    /// Kinetic energy brought by the jet so far [J]: the scale of the energy budget's error (m e
+    /// depends on the EOS's energy origin: zero for the Grüneisen sets, the real fluid's own for
+    /// the table).
+    pub inflow_kinetic_energy_j: f64,
     /// Effective stress at each of the scene's probes [Pa].
     pub probe_stress_pa: Vec<f64>,
 }
@@ -56,11 +63,14 @@ pub struct JetRun<const D: usize> {
     pub inflow: JetInflow<D>,
     scene: Scene,
     rock_particles: usize,
-    /// Mass at the start, brought by the inflow, and removed by the outflow [kg] (not kept
-    /// across a checkpoint: a resumed run starts these at the restored state).
+    /// Mass at the start, brought by the inflow, and removed by the outflow [kg], and the
+    /// inflow's kinetic energy [J]: bookkeeping of this process only, not in checkpoints (after a
+    /// resume they count from the resume, against a start taken from the fresh build, so
+    /// [`JetRun::mass_balance_error`] holds only for a run without a break).
     initial_mass_kg: f64,
     inflow_mass_kg: f64,
     removed_mass_kg: f64,
+    inflow_kinetic_energy_j: f64,
 }
 
 impl<const D: usize> JetRun<D> {
@@ -82,6 +92,7 @@ impl<const D: usize> JetRun<D> {
             initial_mass_kg,
             inflow_mass_kg: 0.0,
             removed_mass_kg: 0.0,
+            inflow_kinetic_energy_j: 0.0,
         })
     }
 
@@ -104,6 +115,7 @@ impl<const D: usize> JetRun<D> {
             let rows = self.inflow.rows_due(self.sim.time_s());
             if !rows.is_empty() {
                 self.inflow_mass_kg += rows.mass_kg.iter().sum::<f64>();
+                self.inflow_kinetic_energy_j += rows.kinetic_energy_j();
                 self.sim.add_particles(&rows)?;
             }
             let (scene, inflow) = (&self.scene, &self.inflow);
@@ -156,7 +168,12 @@ impl<const D: usize> JetRun<D> {
 
     /// depth(r) of the pit [m] on bins of [`JetRun::pit_bin_m`] out to the boundary zone.
     pub fn pit_profile(&self) -> Vec<(f64, f64)> {
-        pit_profile(&self.rock_points(), self.pit_bin_m(), self.inner_radius_m())
+        pit_profile(
+            &self.rock_points(),
+            self.spacing_m(),
+            self.pit_bin_m(),
+            self.inner_radius_m(),
+        )
     }
 
     /// The failed rock, the pit, the energy budget and the probes now.
@@ -191,6 +208,7 @@ impl<const D: usize> JetRun<D> {
             boundary_work_j: self.sim.boundary_work_j(),
             energy_budget_j: self.sim.energy_budget_j(),
             inflow_energy_j: self.sim.inflow_energy_j(),
+            inflow_kinetic_energy_j: self.inflow_kinetic_energy_j,
             probe_stress_pa: super::probe_stresses_pa(&self.sim, &self.scene.probes()),
         }
     }

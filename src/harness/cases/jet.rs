@@ -113,12 +113,15 @@ impl Record {
         })
     }
 
-    /// The observation nearest to seed time `t_us`.
-    fn at_seed_time(&self, t_us: f64) -> Option<&Observation> {
-        self.series.iter().min_by(|a, b| {
-            (self.seed_time_us(a) - t_us)
-                .abs()
-                .total_cmp(&(self.seed_time_us(b) - t_us).abs())
+    /// `pick` of the observations at seed time `t_us`, linear between the two samples around
+    /// it (None outside the run).
+    fn at_seed_time(&self, t_us: f64, pick: fn(&Observation) -> f64) -> Option<f64> {
+        self.series.windows(2).find_map(|w| {
+            let (t0, t1) = (self.seed_time_us(&w[0]), self.seed_time_us(&w[1]));
+            (t0 <= t_us && t_us <= t1).then(|| {
+                let f = (t_us - t0) / (t1 - t0);
+                (1.0 - f) * pick(&w[0]) + f * pick(&w[1])
+            })
         })
     }
 }
@@ -154,7 +157,7 @@ fn run_variant(variant: Variant) -> Record {
         }
         let end = record.series.last().expect("pushed");
         record.energy_error =
-            (end.energy_budget_j - start.energy_budget_j).abs() / end.inflow_energy_j;
+            (end.energy_budget_j - start.energy_budget_j).abs() / end.inflow_kinetic_energy_j;
         record.mass_error = run.mass_balance_error();
         record.profile = run.pit_profile();
         Ok(())
@@ -681,7 +684,7 @@ fn claims(mode: Mode) -> Vec<ClaimRow> {
             let ok = finished(c).is_some() && finished(w).is_some();
             (
                 format!(
-                    "{} vs water {}: {:.1} / {:.1} mm^2/mm",
+                    "{} vs water {}: {:.1} / {:.1} mm^2/mm (half plane)",
                     short(&c.variant),
                     w.variant.eos.name(),
                     vc * 1e6,
@@ -746,14 +749,11 @@ fn claims(mode: Mode) -> Vec<ClaimRow> {
     let at_240 = |pick: fn(&Observation) -> f64, seed: f64| -> Vec<(String, Option<bool>)> {
         stages
             .iter()
-            .map(|r| match (finished(r), r.at_seed_time(240.0)) {
-                (Some(_), Some(o)) => {
-                    let v = pick(o);
-                    (
-                        format!("{}: {:.2} cm", short(&r.variant), v * 100.0),
-                        Some((v / seed - 1.0).abs() <= 0.2),
-                    )
-                }
+            .map(|r| match (finished(r), r.at_seed_time(240.0, pick)) {
+                (Some(_), Some(v)) => (
+                    format!("{}: {:.2} cm", short(&r.variant), v * 100.0),
+                    Some((v / seed - 1.0).abs() <= 0.2),
+                ),
                 _ => (format!("{}: stopped", short(&r.variant)), None),
             })
             .collect()

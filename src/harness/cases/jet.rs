@@ -801,3 +801,52 @@ impl Case for SeedClaims {
         Ok(vec![Metric::new("claims", rows.len() as f64)])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tests_of(holds: &[Option<bool>]) -> Vec<(String, Option<bool>)> {
+        holds.iter().map(|h| (String::new(), *h)).collect()
+    }
+
+    #[test]
+    fn verdicts_follow_claims_md() {
+        assert_eq!(verdict(&tests_of(&[Some(true), Some(true)])), "reproduced");
+        assert_eq!(
+            verdict(&tests_of(&[Some(false), Some(false)])),
+            "not reproduced"
+        );
+        assert_eq!(
+            verdict(&tests_of(&[Some(true), Some(false)])),
+            "inconclusive"
+        );
+        // A variant that stopped, or a case that did not run, decides nothing.
+        assert_eq!(verdict(&tests_of(&[Some(true), None])), "inconclusive");
+        assert_eq!(verdict(&tests_of(&[None])), "inconclusive");
+    }
+
+    #[test]
+    fn the_sweep_groups_each_eos_and_spacing_over_the_five_temperatures_in_order() {
+        // claims() reads `chunks(5)` of the sweep as one (EOS, spacing) each, 340 K third.
+        for mode in [Mode::Quick, Mode::Full] {
+            let variants = sweep_variants(mode);
+            assert_eq!(variants.len(), 3 * 2 * TEMPERATURES_K.len());
+            for group in variants.chunks(TEMPERATURES_K.len()) {
+                let temperatures: Vec<u32> = group.iter().map(|v| v.temperature_k).collect();
+                assert_eq!(temperatures, TEMPERATURES_K);
+                assert!(group
+                    .iter()
+                    .all(|v| v.eos == group[0].eos && v.spacing_mm == group[0].spacing_mm));
+            }
+        }
+        // CO2 and water at one temperature pair up choice by choice and spacing by spacing.
+        let co2 = at_temperature(FluidKind::Co2, 330, Mode::Quick);
+        let water = at_temperature(FluidKind::Water, 330, Mode::Quick);
+        for (c, w) in co2.iter().zip(&water) {
+            assert_eq!(c.spacing_mm, w.spacing_mm);
+            let printed = |e: JetEos| matches!(e, JetEos::SeedTable1 | JetEos::GruneisenWater);
+            assert!(c.eos == w.eos || (printed(c.eos) && printed(w.eos)));
+        }
+    }
+}

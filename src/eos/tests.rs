@@ -384,6 +384,11 @@ proptest! {
         // step moves rho by >= 1e-6 (a liquid at low p would otherwise move it by ~1e-8, where
         // the solvers' ~1e-13 in rho is already 1e-5 of the difference).
         let dp = (1e-4 * p).max(1e-6 * state.rho_kg_m3 * state.w_m_s.powi(2));
+        // A step that crosses the saturation line differences two phases: no test there (found
+        // by a random case: water at 404.54 K, 2.829 bar, 5e-5 from p_sat).
+        if let Ok(sat) = fluid.saturation_t(t) {
+            prop_assume!((p - sat.p_pa).abs() > 2.0 * dp);
+        }
         let up = fluid.state_ps(p + dp, state.s_j_kgk).map_err(|e| TestCaseError::fail(e.to_string()))?;
         let down = fluid.state_ps(p - dp, state.s_j_kgk).map_err(|e| TestCaseError::fail(e.to_string()))?;
         let c2 = 2.0 * dp / (up.rho_kg_m3 - down.rho_kg_m3);

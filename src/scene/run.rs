@@ -63,14 +63,9 @@ pub struct JetRun<const D: usize> {
     pub inflow: JetInflow<D>,
     scene: Scene,
     rock_particles: usize,
-    /// Mass at the start, brought by the inflow, and removed by the outflow [kg], and the
-    /// inflow's kinetic energy [J]: bookkeeping of this process only, not in checkpoints (after a
-    /// resume they count from the resume, against a start taken from the fresh build, so
-    /// [`JetRun::mass_balance_error`] holds only for a run without a break).
+    /// Mass at t = 0 [kg] (of the fresh build; the flows since are the simulation's own, kept in
+    /// its checkpoints).
     initial_mass_kg: f64,
-    inflow_mass_kg: f64,
-    removed_mass_kg: f64,
-    inflow_kinetic_energy_j: f64,
 }
 
 impl<const D: usize> JetRun<D> {
@@ -90,9 +85,6 @@ impl<const D: usize> JetRun<D> {
             scene: scene.clone(),
             rock_particles,
             initial_mass_kg,
-            inflow_mass_kg: 0.0,
-            removed_mass_kg: 0.0,
-            inflow_kinetic_energy_j: 0.0,
         })
     }
 
@@ -114,16 +106,9 @@ impl<const D: usize> JetRun<D> {
             }
             let rows = self.inflow.rows_due(self.sim.time_s());
             if !rows.is_empty() {
-                self.inflow_mass_kg += rows.mass_kg.iter().sum::<f64>();
-                self.inflow_kinetic_energy_j += rows.kinetic_energy_j();
                 self.sim.add_particles(&rows)?;
             }
             let (scene, inflow) = (&self.scene, &self.inflow);
-            let p = &self.sim.particles;
-            self.removed_mass_kg += (0..p.len())
-                .filter(|&i| scene.outside(&p.position_m[i], inflow))
-                .map(|i| p.mass_kg[i])
-                .sum::<f64>();
             self.sim.remove_particles(|x, _| scene.outside(x, inflow));
             on_step(&self.sim);
         }
@@ -134,8 +119,9 @@ impl<const D: usize> JetRun<D> {
     /// inflow's and outflow's bookkeeping (SPH masses never change), zero to rounding.
     pub fn mass_balance_error(&self) -> f64 {
         let present: f64 = self.sim.particles.mass_kg.iter().sum();
-        let expected = self.initial_mass_kg + self.inflow_mass_kg;
-        ((present + self.removed_mass_kg - expected) / expected).abs()
+        let (brought, removed) = self.sim.flow_masses_kg();
+        let expected = self.initial_mass_kg + brought;
+        ((present + removed - expected) / expected).abs()
     }
 
     /// The rock's points for the morphology rules: distance from the axis, depth below the
@@ -208,7 +194,7 @@ impl<const D: usize> JetRun<D> {
             boundary_work_j: self.sim.boundary_work_j(),
             energy_budget_j: self.sim.energy_budget_j(),
             inflow_energy_j: self.sim.inflow_energy_j(),
-            inflow_kinetic_energy_j: self.inflow_kinetic_energy_j,
+            inflow_kinetic_energy_j: self.sim.inflow_kinetic_energy_j(),
             probe_stress_pa: super::probe_stresses_pa(&self.sim, &self.scene.probes()),
         }
     }

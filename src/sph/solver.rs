@@ -97,6 +97,11 @@ pub struct Simulation<const D: usize> {
     outflow_energy_j: f64,
     /// Kinetic + internal energy the inflows brought [J].
     inflow_energy_j: f64,
+    /// Kinetic energy the inflows brought [J].
+    inflow_kinetic_energy_j: f64,
+    /// Mass the inflows brought and the outflows removed [kg].
+    inflow_mass_kg: f64,
+    outflow_mass_kg: f64,
 }
 
 /// The velocity gradient embedded in 3-D (zero out-of-plane gradients).
@@ -175,6 +180,9 @@ impl<const D: usize> Simulation<D> {
             boundary_work_j: 0.0,
             outflow_energy_j: 0.0,
             inflow_energy_j: 0.0,
+            inflow_kinetic_energy_j: 0.0,
+            inflow_mass_kg: 0.0,
+            outflow_mass_kg: 0.0,
         };
         let n = sim.particles.len();
         sim.eq_strain_rate = vec![0.0; n];
@@ -191,7 +199,10 @@ impl<const D: usize> Simulation<D> {
     pub fn add_particles(&mut self, new: &Particles<D>) -> Result<(), SphError> {
         let first = self.particles.len();
         check_particles(new, self.materials.len(), first)?;
-        self.inflow_energy_j += new.kinetic_energy_j() + new.internal_energy_j();
+        let kinetic = new.kinetic_energy_j();
+        self.inflow_energy_j += kinetic + new.internal_energy_j();
+        self.inflow_kinetic_energy_j += kinetic;
+        self.inflow_mass_kg += new.mass_kg.iter().sum::<f64>();
         self.particles.extend(new);
         let n = self.particles.len();
         self.eq_strain_rate.resize(n, 0.0);
@@ -204,7 +215,8 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Removes the particles for which `remove(position, material)` holds (an outflow); their
-    /// kinetic and internal energy is added to the outflow account of the energy budget.
+    /// kinetic and internal energy is added to the outflow account of the energy budget, their
+    /// mass to the outflow's.
     pub fn remove_particles(
         &mut self,
         remove: impl Fn(&nalgebra::SVector<f64, D>, u16) -> bool,
@@ -220,6 +232,7 @@ impl<const D: usize> Simulation<D> {
         for (i, _) in keep.iter().enumerate().filter(|(_, k)| !**k) {
             self.outflow_energy_j += 0.5 * p.mass_kg[i] * p.velocity_m_s[i].norm_squared()
                 + p.mass_kg[i] * p.energy_j_kg[i];
+            self.outflow_mass_kg += p.mass_kg[i];
         }
         self.particles.retain(&keep);
         let mut k = keep.iter();
@@ -298,6 +311,16 @@ impl<const D: usize> Simulation<D> {
     /// Kinetic + internal energy the inflows have brought so far [J].
     pub fn inflow_energy_j(&self) -> f64 {
         self.inflow_energy_j
+    }
+
+    /// Kinetic energy the inflows have brought so far [J].
+    pub fn inflow_kinetic_energy_j(&self) -> f64 {
+        self.inflow_kinetic_energy_j
+    }
+
+    /// Mass the inflows have brought and the outflows removed so far [kg].
+    pub fn flow_masses_kg(&self) -> (f64, f64) {
+        (self.inflow_mass_kg, self.outflow_mass_kg)
     }
 
     /// Kinetic + internal energy, minus the boundary work and what the inflows brought, plus
@@ -680,6 +703,9 @@ impl<const D: usize> Simulation<D> {
         w.float(self.boundary_work_j);
         w.float(self.outflow_energy_j);
         w.float(self.inflow_energy_j);
+        w.float(self.inflow_kinetic_energy_j);
+        w.float(self.inflow_mass_kg);
+        w.float(self.outflow_mass_kg);
         for m in &self.materials {
             let words: Vec<u64> = m.save_history().iter().map(|x| x.to_bits()).collect();
             w.block(&words);
@@ -761,6 +787,9 @@ impl<const D: usize> Simulation<D> {
         let boundary_work_j = r.float("boundary_work_j")?;
         let outflow_energy_j = r.float("outflow_energy_j")?;
         let inflow_energy_j = r.float("inflow_energy_j")?;
+        let inflow_kinetic_energy_j = r.float("inflow_kinetic_energy_j")?;
+        let inflow_mass_kg = r.float("inflow_mass_kg")?;
+        let outflow_mass_kg = r.float("outflow_mass_kg")?;
         let mut histories = Vec::with_capacity(self.materials.len());
         for (material, model) in self.materials.iter().enumerate() {
             let words: Vec<f64> = r
@@ -793,6 +822,9 @@ impl<const D: usize> Simulation<D> {
         self.boundary_work_j = boundary_work_j;
         self.outflow_energy_j = outflow_energy_j;
         self.inflow_energy_j = inflow_energy_j;
+        self.inflow_kinetic_energy_j = inflow_kinetic_energy_j;
+        self.inflow_mass_kg = inflow_mass_kg;
+        self.outflow_mass_kg = outflow_mass_kg;
         for (model, words) in self.materials.iter_mut().zip(&histories) {
             model.resize(n);
             model.load_history(words);

@@ -9,6 +9,7 @@
 //!
 //! Writes `hugoniot.csv` (u_p, U_s real and fitted) and `hugoniot.png`.
 
+use super::jet::BASE_SCENE;
 use crate::harness::plot::{LinePlot, Series};
 use crate::harness::report::write_csv;
 use crate::harness::{Case, CaseContext, HarnessError, Metric};
@@ -20,7 +21,6 @@ use rockjet::riemann::{ExactRiemann, Primitive};
 use rockjet::scene::Scene;
 use serde::Serialize;
 
-const BASE_SCENE: &str = include_str!("../../../scenes/co2-2d-quick.toml");
 const FIT_POINTS: usize = 16;
 
 pub struct GruneisenFit;

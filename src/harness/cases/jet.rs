@@ -24,7 +24,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
-const BASE_SCENE: &str = include_str!("../../../scenes/co2-2d-quick.toml");
+pub(super) const BASE_SCENE: &str = include_str!("../../../scenes/co2-2d-quick.toml");
 const TEMPERATURES_K: [u32; 5] = [320, 330, 340, 350, 360];
 /// The seed's time of the jet's arrival at the rock [us].
 const SEED_ARRIVAL_US: f64 = 100.0;

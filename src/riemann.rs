@@ -57,6 +57,12 @@ pub enum RiemannError {
         /// Upper bound of the search [Pa].
         high_pa: f64,
     },
+    /// The isentrope reaches no stagnation state within a compression of e^3.
+    #[error("no isentropic stagnation state at {speed_m_s} m/s within a compression of e^3")]
+    NoStagnationState {
+        /// The flow speed [m/s].
+        speed_m_s: f64,
+    },
     /// No Hugoniot state reaches the pressure (at or below the rest pressure, or beyond the EOS).
     #[error("no Hugoniot state reaches {pressure_pa} Pa (EOS singular before it)")]
     NoHugoniotState {
@@ -236,6 +242,86 @@ pub fn hugoniot_point<E: FluidEos>(
     })
 }
 
+/// One RK4 step dx in x = ln rho along the isentrope through `node`: y = (e, u) with
+/// de/dx = p / rho and du/dx = sign c (sign 0 leaves u alone).
+fn isentrope_step<E: FluidEos>(
+    eos: &E,
+    node: &IsentropeNode,
+    dx: f64,
+    sign: f64,
+) -> Result<IsentropeNode, EosError> {
+    let rates = |x: f64, e: f64| -> Result<(f64, f64, f64, f64), EosError> {
+        let rho = x.exp();
+        let s = eos.state(rho, e)?;
+        Ok((
+            s.pressure_pa / rho,
+            sign * s.sound_speed_m_s,
+            s.pressure_pa,
+            s.sound_speed_m_s,
+        ))
+    };
+    let x = node.ln_density;
+    let (k1e, k1u, _, _) = rates(x, node.energy_j_kg)?;
+    let (k2e, k2u, _, _) = rates(x + 0.5 * dx, node.energy_j_kg + 0.5 * dx * k1e)?;
+    let (k3e, k3u, _, _) = rates(x + 0.5 * dx, node.energy_j_kg + 0.5 * dx * k2e)?;
+    let (k4e, k4u, _, _) = rates(x + dx, node.energy_j_kg + dx * k3e)?;
+    let energy = node.energy_j_kg + dx / 6.0 * (k1e + 2.0 * k2e + 2.0 * k3e + k4e);
+    let velocity = node.velocity_m_s + dx / 6.0 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u);
+    let (_, _, p, c) = rates(x + dx, energy)?;
+    Ok(IsentropeNode {
+        ln_density: x + dx,
+        energy_j_kg: energy,
+        velocity_m_s: velocity,
+        pressure_pa: p,
+        sound_speed_m_s: c,
+    })
+}
+
+/// The isentropic stagnation pressure of a fluid in (`density_kg_m3`, `energy_j_kg`) moving at
+/// `speed_m_s` [Pa]: the state on its isentrope (de = p / rho^2 d rho) whose enthalpy is
+/// h + u^2 / 2, the steady adiabatic flow's stagnation point (the compressible Bernoulli
+/// relation; at Mach 0.2-0.6 it lies several per cent above p + rho u^2 / 2).
+pub fn stagnation_pressure_pa<E: FluidEos>(
+    eos: &E,
+    density_kg_m3: f64,
+    energy_j_kg: f64,
+    speed_m_s: f64,
+) -> Result<f64, RiemannError> {
+    let start = eos.state(density_kg_m3, energy_j_kg)?;
+    let enthalpy = |node: &IsentropeNode| node.energy_j_kg + node.pressure_pa / node.ln_density.exp();
+    let mut node = IsentropeNode {
+        ln_density: density_kg_m3.ln(),
+        energy_j_kg,
+        velocity_m_s: 0.0,
+        pressure_pa: start.pressure_pa,
+        sound_speed_m_s: start.sound_speed_m_s,
+    };
+    let target = enthalpy(&node) + 0.5 * speed_m_s * speed_m_s;
+    // Stagnation compresses by less than a factor e^3 for any subsonic-to-hypersonic liquid here.
+    for _ in 0..(3.0 / ISENTROPE_STEP) as usize {
+        let next = isentrope_step(eos, &node, ISENTROPE_STEP, 0.0)?;
+        if enthalpy(&next) < target {
+            node = next;
+            continue;
+        }
+        // The stagnation state lies inside this step: bisect the step length.
+        let (mut lo, mut hi) = (0.0, ISENTROPE_STEP);
+        let mut stagnation = next;
+        while hi - lo > 1e-15 {
+            let mid = 0.5 * (lo + hi);
+            let trial = isentrope_step(eos, &node, mid, 0.0)?;
+            if enthalpy(&trial) < target {
+                lo = mid;
+            } else {
+                hi = mid;
+                stagnation = trial;
+            }
+        }
+        return Ok(stagnation.pressure_pa);
+    }
+    Err(RiemannError::NoStagnationState { speed_m_s })
+}
+
 /// Integrates the isentrope from `outer` down to `pressure` (< p_outer), keeping every node.
 fn rarefaction<E: FluidEos>(
     eos: &E,
@@ -244,34 +330,7 @@ fn rarefaction<E: FluidEos>(
     pressure: f64,
     side: Side,
 ) -> Result<Vec<IsentropeNode>, RiemannError> {
-    // y = (e, u) as functions of x = ln rho: de/dx = p/rho, du/dx = sign * c.
-    let rates = |x: f64, e: f64| -> Result<(f64, f64, f64, f64), EosError> {
-        let rho = x.exp();
-        let s = eos.state(rho, e)?;
-        Ok((
-            s.pressure_pa / rho,
-            side.sign() * s.sound_speed_m_s,
-            s.pressure_pa,
-            s.sound_speed_m_s,
-        ))
-    };
-    let step = |node: &IsentropeNode, dx: f64| -> Result<IsentropeNode, EosError> {
-        let x = node.ln_density;
-        let (k1e, k1u, _, _) = rates(x, node.energy_j_kg)?;
-        let (k2e, k2u, _, _) = rates(x + 0.5 * dx, node.energy_j_kg + 0.5 * dx * k1e)?;
-        let (k3e, k3u, _, _) = rates(x + 0.5 * dx, node.energy_j_kg + 0.5 * dx * k2e)?;
-        let (k4e, k4u, _, _) = rates(x + dx, node.energy_j_kg + dx * k3e)?;
-        let energy = node.energy_j_kg + dx / 6.0 * (k1e + 2.0 * k2e + 2.0 * k3e + k4e);
-        let velocity = node.velocity_m_s + dx / 6.0 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u);
-        let (_, _, p, c) = rates(x + dx, energy)?;
-        Ok(IsentropeNode {
-            ln_density: x + dx,
-            energy_j_kg: energy,
-            velocity_m_s: velocity,
-            pressure_pa: p,
-            sound_speed_m_s: c,
-        })
-    };
+    let step = |node: &IsentropeNode, dx: f64| isentrope_step(eos, node, dx, side.sign());
     let mut nodes = vec![IsentropeNode {
         ln_density: outer.density_kg_m3.ln(),
         energy_j_kg: outer.energy_j_kg,
@@ -611,6 +670,19 @@ mod tests {
         let sol = ExactRiemann::solve(&water, at(1100.0), at(1000.0)).unwrap();
         assert_relative_eq!(sol.star_pressure_pa(), 140.034e6, max_relative = 1e-5);
         assert_relative_eq!(sol.star_velocity_m_s(), 83.121, max_relative = 1e-5);
+    }
+
+    #[test]
+    fn the_stagnation_pressure_of_an_ideal_gas_is_the_isentropic_closed_form() {
+        // p0 / p = (1 + (gamma - 1) / 2 M^2)^(gamma / (gamma - 1)) at M = 0.5: 1.18621.
+        let gas = IdealGas::new(1.4).unwrap();
+        let (rho, p) = (1.2, 1.0e5);
+        let e = gas.energy_j_kg(rho, p);
+        let c = gas.state(rho, e).unwrap().sound_speed_m_s;
+        let p0 = stagnation_pressure_pa(&gas, rho, e, 0.5 * c).unwrap();
+        let exact = p * (1.0f64 + 0.2 * 0.25).powf(3.5);
+        assert_relative_eq!(p0, exact, max_relative = 1e-9);
+        assert!(p0 > p + 0.5 * rho * (0.5 * c).powi(2));
     }
 
     #[test]

@@ -1,7 +1,6 @@
 //! The simulation a resolved scene builds: the rock lattice, the first rows of jet, the inflow,
 //! the symmetry planes and the non-reflecting faces.
 
-use super::jet::INLET_ROWS;
 use super::{FailedStrength, JetInflow, ResolvedScene, RockDomain, SceneError, ROCK};
 use crate::material::solid::ShearFreeWhenFailed;
 use crate::sph::boundary::{MirrorKind, MirrorPlane, NonReflecting};
@@ -64,10 +63,13 @@ impl ResolvedScene {
             velocity_m_s: u,
             density_kg_m3: jet.density_kg_m3,
             energy_j_kg: jet.energy_j_kg,
+            end_time_s: scene.jet.duration_us.map(|t| t * 1e-6),
             rows_added: 0,
         };
-        for j in 0..INLET_ROWS {
-            p.extend(&inflow.row(self.standoff_m + (j as f64 + 0.5) * dx));
+        // The jet fills the gap from its front (the standoff above the rock) to the inlet.
+        let rows = ((inlet_height_m - self.standoff_m) / dx).round() as usize;
+        for j in 0..rows {
+            p.extend(&inflow.row(inlet_height_m - (j as f64 + 0.5) * dx));
         }
         let rock: Box<dyn MaterialModel<D>> = match scene.rock.failed_strength {
             FailedStrength::HjcResidual => Box::new(SolidModel::new(self.hjc)),
@@ -96,8 +98,9 @@ impl ResolvedScene {
             outward_positive: false,
             layer_m: dx,
         });
-        let sim = Simulation::new(p, materials, self.settings, symmetry, faces)
+        let mut sim = Simulation::new(p, materials, self.settings, symmetry, faces)
             .map_err(|e| SceneError::Build(e.to_string()))?;
+        sim.set_inflow_buffer(inflow.buffer());
         Ok((sim, inflow))
     }
 }

@@ -1,7 +1,6 @@
 //! What a scene will cost before it runs: particle counts, memory, the time step and the wall
 //! time (`rockjet scene check`), from the measured rates of the development machine.
 
-use super::jet::INLET_ROWS;
 use super::{Dimension, ResolvedScene, Scene};
 use crate::eos::gruneisen::GruneisenParameters;
 
@@ -77,8 +76,15 @@ pub(super) fn count_particles(scene: &Scene, jet_velocity_m_s: f64) -> (usize, u
             })
             .count()
     };
-    let jet =
-        per_row.saturating_mul(INLET_ROWS + cells(jet_velocity_m_s * scene.run.end_time_us * 1e-6));
+    // The column from the jet's front to the inlet, then what the nozzle feeds.
+    let column = cells((scene.jet.inlet_height_mm - scene.jet.standoff_mm) * 1e-3);
+    let feed_time_s = scene
+        .jet
+        .duration_us
+        .unwrap_or(scene.run.end_time_us)
+        .min(scene.run.end_time_us)
+        * 1e-6;
+    let jet = per_row.saturating_mul(column.saturating_add(cells(jet_velocity_m_s * feed_time_s)));
     (rock, jet)
 }
 

@@ -26,6 +26,7 @@ use crate::eos::gruneisen_fit::{fit_hugoniot, HugoniotFit};
 use crate::eos::table::{EosTable, TableRange};
 use crate::eos::FluidKind;
 use crate::nozzle::NozzleFlow;
+use crate::sph::boundary::InflowBuffer;
 use crate::sph::geometry::Geometry;
 use crate::sph::model::{FluidModel, MaterialModel};
 use crate::sph::particles::Particles;
@@ -149,7 +150,8 @@ impl JetFluid {
     }
 }
 
-/// Rows of jet laid out at the start, below the inlet plane.
+/// Rows of the inflow's buffer below the inlet plane, held at the nozzle's exit state: more
+/// than the kernel's reach (2 h = 2.6 spacings), so the fluid below sees a full support of them.
 pub(super) const INLET_ROWS: usize = 4;
 
 /// The jet's inflow: rows of particles entering through the inlet plane at the jet's speed.
@@ -169,13 +171,15 @@ pub struct JetInflow<const D: usize = 2> {
     pub density_kg_m3: f64,
     /// Specific internal energy the EOS expects for the jet state [J/kg].
     pub energy_j_kg: f64,
+    /// Time after which no row enters (the end of `jet.duration_us`) [s]; `None`: never.
+    pub end_time_s: Option<f64>,
     /// Rows added since the start.
     pub rows_added: usize,
 }
 
 impl<const D: usize> JetInflow<D> {
     /// One row of jet particles at height y.
-    pub(super) fn row(&self, y_m: f64) -> Particles<D> {
+    pub fn row(&self, y_m: f64) -> Particles<D> {
         let mut row = Particles::default();
         let mut velocity = SVector::<f64, D>::zeros();
         velocity[D - 1] = -self.velocity_m_s;
@@ -190,6 +194,22 @@ impl<const D: usize> JetInflow<D> {
         row
     }
 
+    /// The buffer that holds the newest rows, [`INLET_ROWS`] deep below the inlet plane, at the
+    /// nozzle's exit state.
+    pub fn buffer(&self) -> InflowBuffer {
+        InflowBuffer {
+            material: JET,
+            axis: D - 1,
+            floor_m: self.inlet_y_m - INLET_ROWS as f64 * self.spacing_m,
+            radius_m: self
+                .row_offsets_m
+                .iter()
+                .map(|x| x.norm())
+                .fold(0.0, f64::max)
+                + 0.5 * self.spacing_m,
+        }
+    }
+
     /// The rows due by time t: row k enters when the rows before it have moved k spacings, at
     /// the height where the uniform jet has carried it since then.
     pub fn rows_due(&mut self, time_s: f64) -> Particles<D> {
@@ -198,7 +218,7 @@ impl<const D: usize> JetInflow<D> {
         loop {
             let k = self.rows_added + 1;
             let entry_time = k as f64 * dx / self.velocity_m_s;
-            if entry_time > time_s {
+            if entry_time > time_s || self.end_time_s.is_some_and(|end| entry_time > end) {
                 return due;
             }
             let y = self.inlet_y_m - 0.5 * dx - self.velocity_m_s * (time_s - entry_time);

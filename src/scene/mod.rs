@@ -7,9 +7,13 @@
 //! stand-off gap, moving at the nozzle's exit speed (`crate::nozzle`, conservative formulation).
 //! Every dimensional key names its unit; unknown keys are refused with their line.
 //!
-//! The jet enters through an inlet plane a few spacings above the rock: [`JetInflow`] adds a
-//! row of particles each time the last row has moved one spacing, and particles that leave the
-//! domain are removed (their energy is booked as outflow).
+//! The jet enters through an inlet plane `jet.inlet_height_mm` above the rock (default 16 mm,
+//! two jet diameters: outside the stagnation zone): at t = 0 the jet fills the gap from its front
+//! (`jet.standoff_mm` above the rock) to the inlet, and [`JetInflow`] adds a row of particles
+//! each time the last row has moved one spacing, until `jet.duration_us` if set. The newest
+//! rows, four spacings deep, are a buffer held at the nozzle's exit state
+//! ([`crate::sph::boundary::InflowBuffer`]). Particles that leave the domain (beyond its sides and
+//! bottom, or above twice the inlet's height) are removed, their energy booked as outflow.
 //!
 //! In 3-D the scene is a quarter: symmetry planes x = 0 and y = 0, the jet a quarter cylinder.
 //! The jet's EOS choices are in [`jet`].
@@ -85,7 +89,8 @@ pub enum SceneError {
 mod tests {
     use super::*;
     use crate::sph::settings::SphSettings;
-    use jet::INLET_ROWS;
+    /// Rows of the jet's column at t = 0 in `QUICK`: (inlet 16 mm - standoff 2 mm) / 1 mm.
+    const COLUMN_ROWS: usize = 14;
     use nalgebra::SVector;
 
     const QUICK: &str = r#"
@@ -114,7 +119,7 @@ eos = "seed-table1"
         assert_eq!(summary.rock_particles, 10 * 10);
         assert!(summary.jet_velocity_m_s > 250.0 && summary.jet_velocity_m_s < 340.0);
         let (mut sim, mut inflow) = scene.resolve().unwrap().build::<2>().unwrap();
-        assert_eq!(sim.particles.len(), 100 + INLET_ROWS * 4);
+        assert_eq!(sim.particles.len(), 100 + COLUMN_ROWS * 4);
         // After 3 spacings of travel, three more rows have entered, each at the height the
         // uniform jet has carried it to.
         let t = 3.0 * 1e-3 / inflow.velocity_m_s;
@@ -125,10 +130,10 @@ eos = "seed-table1"
             .iter()
             .all(|x| x[1] < inflow.inlet_y_m && x[1] > inflow.inlet_y_m - 3.0e-3));
         sim.add_particles(&rows).unwrap();
-        assert_eq!(sim.particles.len(), 100 + (INLET_ROWS + 3) * 4);
+        assert_eq!(sim.particles.len(), 100 + (COLUMN_ROWS + 3) * 4);
         assert!(inflow.rows_due(t * (1.0 + 1e-9)).is_empty());
         // The summary's jet count is what the whole run brings in (the column of the run's length).
-        assert!(summary.jet_particles >= 4 * (INLET_ROWS + 3));
+        assert!(summary.jet_particles >= 4 * (COLUMN_ROWS + 3));
     }
 
     #[test]
@@ -285,7 +290,7 @@ eos = "seed-table1"
         );
         let (sim, inflow) = scene.build::<2>().unwrap();
         // The same r-z lattice as the plane's: 10 x 10 rock cells and 4 jet cells per row.
-        assert_eq!(sim.particles.len(), 100 + INLET_ROWS * 4);
+        assert_eq!(sim.particles.len(), 100 + COLUMN_ROWS * 4);
         let p = &sim.particles;
         let rho = scene.scene().rock.hjc.density_kg_m3;
         let rock_mass: f64 = (0..p.len())
@@ -390,8 +395,8 @@ eos = "seed-table1"
         assert_eq!(summary.rock_particles, 10 * 10 * 10);
         // Lattice points of spacing 1 mm inside a 4 mm quarter circle: 13 (count by hand).
         assert_eq!(inflow.row_offsets_m.len(), 13);
-        assert_eq!(sim.particles.len(), 1000 + INLET_ROWS * 13);
-        assert!(summary.jet_particles >= INLET_ROWS * 13);
+        assert_eq!(sim.particles.len(), 1000 + COLUMN_ROWS * 13);
+        assert!(summary.jet_particles >= COLUMN_ROWS * 13);
     }
 
     #[test]

@@ -29,13 +29,14 @@ impl RockDomain {
     /// How far beyond the rock's sides and bottom a particle may go before it is removed [m].
     const MARGIN_M: f64 = 5e-3;
 
-    /// Whether a particle has left the domain: 5 mm beyond the rock's sides or bottom, or more
-    /// than two spacings above the inlet plane (splash going back up).
+    /// Whether a particle has left the domain: 5 mm beyond the rock's sides or bottom, or above
+    /// twice the inlet's height (splash going back up leaves far from the inlet, never beside
+    /// it).
     pub fn outside<const D: usize>(&self, x: &SVector<f64, D>) -> bool {
         let side = self.half_width_m + Self::MARGIN_M;
         (0..D - 1).any(|axis| x[axis] > side)
             || x[D - 1] < -self.depth_m - Self::MARGIN_M
-            || x[D - 1] > self.inlet_height_m + 2.0 * self.spacing_m
+            || x[D - 1] > 2.0 * self.inlet_height_m
     }
 }
 
@@ -106,8 +107,7 @@ impl ResolvedScene {
                 half_width_m: 0.5 * scene.rock.width_mm * 1e-3,
                 depth_m: scene.rock.depth_mm * 1e-3,
                 rock_density_kg_m3: scene.rock.hjc.density_kg_m3,
-                inlet_height_m: scene.jet.standoff_mm * 1e-3
-                    + super::jet::INLET_ROWS as f64 * spacing_m,
+                inlet_height_m: scene.jet.inlet_height_mm * 1e-3,
             },
             end_time_s: scene.run.end_time_us * 1e-6,
             output_interval_s,

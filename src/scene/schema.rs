@@ -192,6 +192,13 @@ pub struct Jet {
     /// Gap between the jet's front and the rock surface at t = 0 [mm] (default 2).
     #[serde(default = "default_standoff_mm")]
     pub standoff_mm: f64,
+    /// Height of the inlet plane above the rock surface [mm] (default 16: two jet diameters,
+    /// outside the stagnation zone, so that the flow coming back up off the rock is not cut).
+    #[serde(default = "default_inlet_height_mm")]
+    pub inlet_height_mm: f64,
+    /// How long the nozzle feeds the jet [us]; without it, until the run's end.
+    #[serde(default)]
+    pub duration_us: Option<f64>,
     /// The jet fluid's EOS in the SPH run.
     pub eos: JetEos,
     /// Nozzle length; the bore diameter is the jet's.
@@ -213,6 +220,9 @@ fn default_jet_radius_mm() -> f64 {
 }
 fn default_standoff_mm() -> f64 {
     2.0
+}
+fn default_inlet_height_mm() -> f64 {
+    16.0
 }
 fn default_nozzle_length_mm() -> f64 {
     50.0
@@ -323,6 +333,18 @@ impl Scene {
                 reason: "must be finite and not negative",
             });
         }
+        if let Some(duration) = self.jet.duration_us {
+            positive("jet.duration_us", duration)?;
+        }
+        let lowest_inlet_mm =
+            self.jet.standoff_mm + super::jet::INLET_ROWS as f64 * self.run.spacing_mm;
+        if !(self.jet.inlet_height_mm.is_finite() && self.jet.inlet_height_mm >= lowest_inlet_mm) {
+            return Err(SceneError::Invalid {
+                key: "jet.inlet_height_mm",
+                value: self.jet.inlet_height_mm,
+                reason: "must be at least the standoff plus the inlet's buffer (4 spacings)",
+            });
+        }
         if self.run.spacing_mm > self.jet.radius_mm {
             return Err(SceneError::Invalid {
                 key: "run.spacing_mm",
@@ -347,6 +369,15 @@ impl Scene {
         not_negative("numerics.viscosity_alpha", n.viscosity_alpha)?;
         not_negative("numerics.viscosity_beta", n.viscosity_beta)?;
         not_negative("numerics.xsph_epsilon", n.xsph_epsilon)?;
+        not_negative("numerics.density_diffusion", n.density_diffusion)?;
+        positive("numerics.viscosity_decay", n.viscosity_decay)?;
+        if !(0.0..=n.viscosity_alpha).contains(&n.viscosity_alpha_min) {
+            return Err(SceneError::Invalid {
+                key: "numerics.viscosity_alpha_min",
+                value: n.viscosity_alpha_min,
+                reason: "must lie between 0 and numerics.viscosity_alpha",
+            });
+        }
         not_negative(
             "numerics.artificial_stress_epsilon",
             n.artificial_stress_epsilon,

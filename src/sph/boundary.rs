@@ -10,6 +10,13 @@
 //! *BOUNDARY_NON_REFLECTING: the face traction sigma_n = -rho c_L v_n, tau = -rho c_S v_t absorbs
 //! a wave that arrives along the normal. In SPH the traction acts on the particles within
 //! `layer_m` of the face, each with face area (m / rho)^((D-1)/D).
+//!
+//! Inflow buffer: the layer of an inflow next to its inlet where the fluid carries the prescribed
+//! state (the nozzle's exit). Its particles keep the velocity, density and energy they entered
+//! with (their rates are set to zero after each evaluation), so they push the fluid below them
+//! as the nozzle would, whatever pressure comes back up; a particle leaves the buffer when it
+//! moves below the layer's floor. The pair forces the held particles would have felt are work
+//! done by the nozzle, booked in the energy budget (`Simulation::buffer_work_j`).
 
 use nalgebra::SVector;
 
@@ -126,5 +133,31 @@ impl NonReflecting {
         let v_n = velocity_m_s.dot(&n);
         let v_t = velocity_m_s - n * v_n;
         -(n * (c_l_m_s * v_n) + v_t * c_s_m_s) * (density_kg_m3 * area / mass_kg)
+    }
+}
+
+/// An inflow's buffer layer: the particles of `material` at or above `floor_m` along `axis`
+/// and within `radius_m` of that axis (the distance in the other coordinates) are held at the
+/// state they entered with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InflowBuffer {
+    /// The material the inflow brings.
+    pub material: u16,
+    /// The inflow's axis: the coordinate its velocity runs along.
+    pub axis: usize,
+    /// The layer's lower limit along `axis` [m].
+    pub floor_m: f64,
+    /// The layer's extent from the axis (the jet's radius and a margin) [m].
+    pub radius_m: f64,
+}
+
+impl InflowBuffer {
+    /// Whether a particle of `material` at `x` is held.
+    pub fn holds<const D: usize>(&self, x: &SVector<f64, D>, material: u16) -> bool {
+        let lateral: f64 = (0..D)
+            .filter(|&a| a != self.axis)
+            .map(|a| x[a] * x[a])
+            .sum();
+        material == self.material && x[self.axis] >= self.floor_m && lateral <= self.radius_m.powi(2)
     }
 }

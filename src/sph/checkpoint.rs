@@ -5,7 +5,8 @@
 //! `RJCKPT01`, the format version, the dimension D, the particle count n and the material count;
 //! then the particle arrays (position, velocity, mass, density, energy, h, pressure, sound speed,
 //! the 3 x 3 deviator, material id), the rates, the deviator rate, the equivalent strain rate, the
-//! time, the step count, the three energy accounts, each material's history (length, words), and
+//! viscosity alphas, the time, the step count, the energy and mass accounts (with the inflow
+//! buffer's power and work), each material's history (length, words), and
 //! the caller's extra words (length, words). Reading checks every length, id and float and ends
 //! with the last word: a corrupt file is a [`CheckpointError`], never a panic.
 
@@ -16,8 +17,9 @@ use nalgebra::{Matrix3, SMatrix, SVector};
 
 /// The first eight bytes of a checkpoint.
 pub const MAGIC: &[u8; 8] = b"RJCKPT01";
-/// The version this build writes and reads.
-pub const VERSION: u64 = 1;
+/// The version this build writes and reads (2: the viscosity switch's alphas and the inflow
+/// buffer's power and work).
+pub const VERSION: u64 = 2;
 
 /// Why a checkpoint could not be restored.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -233,6 +235,7 @@ impl<const D: usize> Simulation<D> {
         }
         w.floats(self.deviator_rate.iter().flat_map(|s| s.iter()));
         w.floats(&self.eq_strain_rate);
+        w.floats(&self.viscosity_alpha);
         w.float(self.time_s);
         w.word(self.steps);
         w.float(self.boundary_work_j);
@@ -241,6 +244,8 @@ impl<const D: usize> Simulation<D> {
         w.float(self.inflow_kinetic_energy_j);
         w.float(self.inflow_mass_kg);
         w.float(self.outflow_mass_kg);
+        w.float(self.buffer_power_w);
+        w.float(self.buffer_work_j);
         for m in &self.materials {
             let words: Vec<u64> = m.save_history().iter().map(|x| x.to_bits()).collect();
             w.block(&words);
@@ -317,6 +322,7 @@ impl<const D: usize> Simulation<D> {
         }
         let deviator_rate = matrices(&mut r, "deviator_rate")?;
         let eq_strain_rate = r.floats(n, "eq_strain_rate")?;
+        let viscosity_alpha = r.floats(n, "viscosity_alpha")?;
         let time_s = r.float("time_s")?;
         let steps = r.word("steps")?;
         let boundary_work_j = r.float("boundary_work_j")?;
@@ -325,6 +331,8 @@ impl<const D: usize> Simulation<D> {
         let inflow_kinetic_energy_j = r.float("inflow_kinetic_energy_j")?;
         let inflow_mass_kg = r.float("inflow_mass_kg")?;
         let outflow_mass_kg = r.float("outflow_mass_kg")?;
+        let buffer_power_w = r.float("buffer_power_w")?;
+        let buffer_work_j = r.float("buffer_work_j")?;
         let mut histories = Vec::with_capacity(self.materials.len());
         for (material, model) in self.materials.iter().enumerate() {
             let words: Vec<f64> = r
@@ -352,6 +360,7 @@ impl<const D: usize> Simulation<D> {
         self.rates = rates;
         self.deviator_rate = deviator_rate;
         self.eq_strain_rate = eq_strain_rate;
+        self.viscosity_alpha = viscosity_alpha;
         self.time_s = time_s;
         self.steps = steps;
         self.boundary_work_j = boundary_work_j;
@@ -360,6 +369,8 @@ impl<const D: usize> Simulation<D> {
         self.inflow_kinetic_energy_j = inflow_kinetic_energy_j;
         self.inflow_mass_kg = inflow_mass_kg;
         self.outflow_mass_kg = outflow_mass_kg;
+        self.buffer_power_w = buffer_power_w;
+        self.buffer_work_j = buffer_work_j;
         for (model, words) in self.materials.iter_mut().zip(&histories) {
             model.resize(n);
             model.load_history(words);

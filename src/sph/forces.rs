@@ -11,7 +11,18 @@
 //! - L_i        = sum_j (m_j / rho_j) (v_j - v_i) (x) grad_i W_ij   (same-material neighbours)
 //!
 //! The energy rate is the pair-symmetric form, so total energy is conserved pair by pair.
-//! Pi_ij is Monaghan's viscosity (alpha, beta); W_ij uses h_ij = (h_i + h_j)/2. The artificial
+//! Pi_ij is Monaghan's viscosity (alpha, beta) with alpha_ij the mean of the two particles'
+//! alphas (the fixed `viscosity_alpha`, or the switch's, `super::viscosity_switch`) and beta
+//! scaled with it; W_ij uses h_ij = (h_i + h_j)/2.
+//!
+//! Density diffusion (delta-SPH, Molteni & Colagrossi 2009, Comput. Phys. Commun. 180:861,
+//! eq. 9), between fluid particles of one material, adds to the density rate
+//! 2 delta h_ij c_ij sum_j (rho_j - rho_i) (x_j - x_i) . grad_i W_ij / |x_ij|^2 (m_j / rho_j):
+//! a Laplacian of the density with coefficient delta h c, which damps the pressure noise of
+//! the continuity form in a fast impact. It changes density without work, so the energy budget
+//! is no longer exact (measured in `impinging-jet`). Fourtakas et al.'s (2019) hydrostatic
+//! correction is for gravity, which these runs do not have. In r-z it diffuses rho itself
+//! (not 2 pi r rho, which varies with r in a uniform state), with the area m_j / eta_j. The artificial
 //! stress of Monaghan (2000) J. Comput. Phys. 159:290 and Gray et al. (2001) adds
 //! f_ij^n (R_i + R_j) to A_ij, f_ij = W(r_ij)/W(dp), where R_i opposes tensile principal stress.
 //!
@@ -26,7 +37,7 @@
 
 use super::geometry::Geometry;
 use super::neighbours::CellGrid;
-use super::settings::SphSettings;
+use super::settings::{SphSettings, ViscosityForm};
 use super::vec_bytes;
 use crate::kernel::{Kernel, KernelKind, SUPPORT_OVER_H};
 use nalgebra::{SMatrix, SVector};
@@ -51,6 +62,9 @@ pub struct PairFields<const D: usize> {
     pub stress_over_rho2: Vec<SMatrix<f64, D, D>>,
     /// Artificial stress R / rho^2, zero unless switched on.
     pub artificial_stress: Vec<SMatrix<f64, D, D>>,
+    /// The alpha of the artificial viscosity the pair loop uses (fixed, or the switch's
+    /// alpha times its shear limiter) [-].
+    pub viscosity_alpha: Vec<f64>,
     /// Material id.
     pub material: Vec<u16>,
     /// Whether the particle's material carries deviatoric stress.
@@ -78,6 +92,7 @@ impl<const D: usize> PairFields<D> {
             + vec_bytes(&self.sound_speed_m_s)
             + vec_bytes(&self.stress_over_rho2)
             + vec_bytes(&self.artificial_stress)
+            + vec_bytes(&self.viscosity_alpha)
             + vec_bytes(&self.material)
             + vec_bytes(&self.solid)
     }
@@ -155,8 +170,13 @@ fn particle_rates<const D: usize>(
     let hi = f.smoothing_length_m[i];
     let (rho_i, c_i) = (f.density_kg_m3[i], f.sound_speed_m_s[i]);
     let (sigma_i, r_i) = (f.stress_over_rho2[i], f.artificial_stress[i]);
-    let gradient_wanted = f.solid[i];
+    // Solids need the velocity gradient for their stress, switched fluids for the switch.
+    let switched = settings.viscosity == ViscosityForm::Switch;
+    let gradient_wanted = f.solid[i] || switched;
     let axisymmetric = settings.geometry == Geometry::Axisymmetric;
+    let alpha_i = f.viscosity_alpha[i];
+    let diffusing = settings.density_diffusion > 0.0 && !f.solid[i];
+    let rho_true_i = settings.geometry.volume_density(&xi, rho_i);
     let mut out = Rates::default();
     let mut moment = SMatrix::<f64, D, D>::zeros();
     grid.for_each_candidate(&xi, |j| {
@@ -181,13 +201,33 @@ fn particle_rates<const D: usize>(
         out.density_rate_kg_m3_s += mj * vij.dot(&grad);
         let approach = vij.dot(&r);
         let mut pi = 0.0;
+        let c_mean = 0.5 * (c_i + f.sound_speed_m_s[j]);
         if approach < 0.0 {
             let mu = h * approach / (r2 + 0.01 * h * h);
-            let c_mean = 0.5 * (c_i + f.sound_speed_m_s[j]);
             let rho_mean = 0.5 * (rho_i + rho_j);
-            pi = (-settings.viscosity_alpha * c_mean * mu + settings.viscosity_beta * mu * mu)
-                / rho_mean;
+            let alpha = 0.5 * (alpha_i + f.viscosity_alpha[j]);
+            // beta follows alpha's share of the fixed value (exactly beta in the fixed form).
+            let beta = if settings.viscosity_alpha > 0.0 {
+                settings.viscosity_beta * (alpha / settings.viscosity_alpha)
+            } else {
+                settings.viscosity_beta
+            };
+            pi = (-alpha * c_mean * mu + beta * mu * mu) / rho_mean;
             out.max_viscous_mu_m_s = out.max_viscous_mu_m_s.max(-mu);
+        }
+        if diffusing && f.material[j] == f.material[i] {
+            let rho_true_j = settings.geometry.volume_density(&f.position_m[j], rho_j);
+            // rho_i / rho_true_i turns the diffusion of rho into the pair loop's areal form,
+            // which the r-z hoop terms scale back (1 in the plane).
+            out.density_rate_kg_m3_s += 2.0
+                * settings.density_diffusion
+                * h
+                * c_mean
+                * (rho_true_j - rho_true_i)
+                * (-r.dot(&grad))
+                / r2
+                * (mj / rho_j)
+                * (rho_i / rho_true_i);
         }
         let mut pair = sigma_i + f.stress_over_rho2[j];
         for d in 0..D {

@@ -76,6 +76,15 @@ impl Geometry {
         }
     }
 
+    /// The density rho [kg/m^3] of a particle at `x` whose pair density is `pair_density`: the
+    /// inverse of [`Geometry::pair_density`].
+    pub fn volume_density<const D: usize>(self, x: &SVector<f64, D>, pair_density: f64) -> f64 {
+        match self {
+            Geometry::Planar => pair_density,
+            Geometry::Axisymmetric => pair_density / (std::f64::consts::TAU * ring_radius_m(x)),
+        }
+    }
+
     /// The mass of a particle of density `density_kg_m3` and cell size `cell_m` (its length,
     /// area or volume in D dimensions) at `x`: rho dx^D, or the ring's 2 pi r rho dx^2 [kg].
     pub fn cell_mass_kg<const D: usize>(

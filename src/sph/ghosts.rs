@@ -48,6 +48,7 @@ impl<const D: usize> Simulation<D> {
         let mut artificial = std::mem::take(&mut self.fields.artificial_stress);
         artificial.clear();
         artificial.extend((0..n).map(|i| self.artificial_stress(i)));
+        let alphas = self.pair_alphas();
         let p = &self.particles;
         let f = &mut self.fields;
         f.position_m.clone_from(&p.position_m);
@@ -59,6 +60,7 @@ impl<const D: usize> Simulation<D> {
             .extend((0..n).map(|i| geometry.pair_density(&p.position_m[i], p.density_kg_m3[i])));
         f.smoothing_length_m.clone_from(&p.smoothing_length_m);
         f.sound_speed_m_s.clone_from(&p.sound_speed_m_s);
+        f.viscosity_alpha = alphas;
         f.material.clone_from(&p.material);
         f.solid.clear();
         f.solid.extend(
@@ -103,6 +105,7 @@ impl<const D: usize> Simulation<D> {
                 f.density_kg_m3.push(f.density_kg_m3[k] * ring);
                 f.smoothing_length_m.push(f.smoothing_length_m[k]);
                 f.sound_speed_m_s.push(f.sound_speed_m_s[k]);
+                f.viscosity_alpha.push(f.viscosity_alpha[k]);
                 f.material.push(f.material[k]);
                 f.solid.push(f.solid[k]);
                 f.stress_over_rho2

@@ -9,6 +9,7 @@
 //! - [`boundary`]: mirror planes and non-reflecting faces;
 //! - [`settings`]: the numerical settings and their defaults;
 //! - [`geometry`]: planar or axisymmetric (r-z) with its hoop terms;
+//! - [`viscosity_switch`]: the fluids' time-dependent viscosity with its shear limiter;
 //! - [`solver`]: the time integration;
 //! - [`checkpoint`]: the binary format of a saved simulation, written and read.
 
@@ -23,6 +24,7 @@ pub mod particles;
 mod rates;
 pub mod settings;
 pub mod solver;
+pub mod viscosity_switch;
 
 use crate::eos::EosError;
 
@@ -71,6 +73,14 @@ pub enum SphError {
         /// The EOS's error.
         #[source]
         source: EosError,
+    },
+    /// A numerical setting is out of its range.
+    #[error("setting {name} = {value} is out of range")]
+    InvalidSetting {
+        /// The setting's name in [`settings::SphSettings`].
+        name: &'static str,
+        /// Its value.
+        value: f64,
     },
     /// The axisymmetric geometry was asked of a simulation that is not 2-D.
     #[error("an axisymmetric simulation is 2-D (r, z), not {dimension}-D")]

@@ -58,6 +58,7 @@ impl<const D: usize> Simulation<D> {
                 *ds = deviatoric * (2.0 * g) + spin * s - s * spin;
                 *eq = (2.0 / 3.0 * deviatoric.norm_squared()).sqrt();
             });
+        self.hold_buffer();
     }
 
     /// The dashpot acceleration of every particle a non-reflecting face acts on.

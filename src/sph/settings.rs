@@ -1,7 +1,9 @@
-//! The numerical settings of a simulation: kernel, density method, artificial viscosity, time
-//! step limits and the optional corrections, with their one set of defaults.
+//! The numerical settings of a simulation: kernel, density method, artificial viscosity (fixed or
+//! switched), density diffusion, time step limits and the optional corrections, with their one
+//! set of defaults.
 
 use super::geometry::Geometry;
+use super::SphError;
 use crate::kernel::KernelKind;
 
 /// How particle densities evolve.
@@ -13,6 +15,18 @@ pub enum DensityMethod {
     /// Summation over neighbours at every evaluation: consistent with the particle positions,
     /// which the continuity form is not across a sharp initial density jump (Sod's tube).
     Summation,
+}
+
+/// How the fluids' artificial viscosity coefficient is set (solids always use the fixed form).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViscosityForm {
+    /// alpha = `viscosity_alpha` everywhere and always (default; Monaghan 1992).
+    Fixed,
+    /// A per-particle alpha between `viscosity_alpha_min` and `viscosity_alpha`, raised by
+    /// compression and decaying behind it, times the Balsara shear limiter
+    /// (`super::viscosity_switch`).
+    Switch,
 }
 
 /// Numerical settings of a simulation; a scene's `[numerics]` table reads into it, each key left
@@ -30,6 +44,16 @@ pub struct SphSettings {
     pub viscosity_alpha: f64,
     /// Quadratic coefficient beta of Monaghan's artificial viscosity [-] (default 2).
     pub viscosity_beta: f64,
+    /// Fixed or switched alpha for the fluids (default fixed).
+    pub viscosity: ViscosityForm,
+    /// The switch's floor alpha_min [-] (default 0.1, Morris & Monaghan 1997).
+    pub viscosity_alpha_min: f64,
+    /// The switch's decay constant l: alpha relaxes to alpha_min over tau = h / (l c) [-]
+    /// (default 0.2, Morris & Monaghan 1997: 0.1-0.2).
+    pub viscosity_decay: f64,
+    /// delta of the fluids' density diffusion (Molteni & Colagrossi 2009; 0.1 typical); 0 switches
+    /// it off (default).
+    pub density_diffusion: f64,
     /// Courant number of the signal-speed limit dt <= cfl h / (c + abs(v) + viscous terms) [-].
     pub cfl: f64,
     /// Factor of the acceleration limit dt <= force_cfl sqrt(h / abs(a)) [-].
@@ -56,6 +80,10 @@ impl Default for SphSettings {
             smoothing_factor: 1.3,
             viscosity_alpha: 1.0,
             viscosity_beta: 2.0,
+            viscosity: ViscosityForm::Fixed,
+            viscosity_alpha_min: 0.1,
+            viscosity_decay: 0.2,
+            density_diffusion: 0.0,
             cfl: 0.3,
             force_cfl: 0.25,
             xsph_epsilon: 0.0,
@@ -64,5 +92,26 @@ impl Default for SphSettings {
             dt_floor_s: 1e-15,
             geometry: Geometry::Planar,
         }
+    }
+}
+
+impl SphSettings {
+    /// Checks the values a simulation cannot run with: a switch floor outside [0, alpha], a decay
+    /// constant that is not positive, a negative diffusion coefficient.
+    pub fn check(&self) -> Result<(), SphError> {
+        let bad = |name: &'static str, value: f64| Err(SphError::InvalidSetting { name, value });
+        if !(self.viscosity_alpha.is_finite() && self.viscosity_alpha >= 0.0) {
+            return bad("viscosity_alpha", self.viscosity_alpha);
+        }
+        if !(0.0..=self.viscosity_alpha).contains(&self.viscosity_alpha_min) {
+            return bad("viscosity_alpha_min", self.viscosity_alpha_min);
+        }
+        if !(self.viscosity_decay.is_finite() && self.viscosity_decay > 0.0) {
+            return bad("viscosity_decay", self.viscosity_decay);
+        }
+        if !(self.density_diffusion.is_finite() && self.density_diffusion >= 0.0) {
+            return bad("density_diffusion", self.density_diffusion);
+        }
+        Ok(())
     }
 }

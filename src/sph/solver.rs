@@ -9,7 +9,7 @@
 //! beta max_j |mu_ij|)) and force_cfl sqrt(h_i / |a_i|). A step below `dt_floor_s`, or a field
 //! that turns non-finite, stops the run with an error naming the particle.
 
-use super::boundary::{MirrorKind, MirrorPlane, NonReflecting};
+use super::boundary::{InflowBuffer, MirrorKind, MirrorPlane, NonReflecting};
 use super::forces::{sum_densities, PairFields, Rates};
 use super::geometry::{ring_radius_m, Geometry};
 use super::model::MaterialModel;
@@ -39,6 +39,13 @@ pub struct Simulation<const D: usize> {
     pub(super) rates: Vec<Rates<D>>,
     pub(super) deviator_rate: Vec<Matrix3<f64>>,
     pub(super) eq_strain_rate: Vec<f64>,
+    /// Each particle's viscosity alpha (`super::viscosity_switch`).
+    pub(super) viscosity_alpha: Vec<f64>,
+    pub(super) buffer: Option<InflowBuffer>,
+    /// Power of the inflow buffer on the other particles at the last evaluation [W].
+    pub(super) buffer_power_w: f64,
+    /// Work of the inflow buffer on the other particles so far [J].
+    pub(super) buffer_work_j: f64,
     pub(super) fields: PairFields<D>,
     pub(super) half_step: HalfStep<D>,
     pub(super) time_s: f64,
@@ -108,6 +115,7 @@ impl<const D: usize> Simulation<D> {
         mirrors: Vec<MirrorPlane>,
         dashpots: Vec<NonReflecting>,
     ) -> Result<Self, SphError> {
+        settings.check()?;
         check_particles(&particles, materials.len(), 0, settings.geometry)?;
         let mut mirrors = mirrors;
         if settings.geometry == Geometry::Axisymmetric {
@@ -133,6 +141,10 @@ impl<const D: usize> Simulation<D> {
             rates: Vec::new(),
             deviator_rate: Vec::new(),
             eq_strain_rate: Vec::new(),
+            viscosity_alpha: Vec::new(),
+            buffer: None,
+            buffer_power_w: 0.0,
+            buffer_work_j: 0.0,
             fields: PairFields::default(),
             half_step: HalfStep::default(),
             time_s: 0.0,
@@ -146,6 +158,8 @@ impl<const D: usize> Simulation<D> {
         };
         let n = sim.particles.len();
         sim.eq_strain_rate = vec![0.0; n];
+        // The switch starts every particle at alpha_max: a shock at t = 0 is damped at once.
+        sim.viscosity_alpha = vec![sim.settings.viscosity_alpha; n];
         for m in &mut sim.materials {
             m.resize(n);
         }
@@ -166,6 +180,7 @@ impl<const D: usize> Simulation<D> {
         self.particles.extend(new);
         let n = self.particles.len();
         self.eq_strain_rate.resize(n, 0.0);
+        self.viscosity_alpha.resize(n, self.settings.viscosity_alpha);
         for m in &mut self.materials {
             m.resize(n);
         }
@@ -201,6 +216,8 @@ impl<const D: usize> Simulation<D> {
         self.deviator_rate.retain(|_| *k.next().unwrap_or(&true));
         let mut k = keep.iter();
         self.eq_strain_rate.retain(|_| *k.next().unwrap_or(&true));
+        let mut k = keep.iter();
+        self.viscosity_alpha.retain(|_| *k.next().unwrap_or(&true));
         for m in &mut self.materials {
             m.retain(&keep);
         }
@@ -220,6 +237,11 @@ impl<const D: usize> Simulation<D> {
     /// Number of steps taken.
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+
+    /// The rates of every particle at the last evaluation.
+    pub fn rates(&self) -> &[Rates<D>] {
+        &self.rates
     }
 
     /// The numerical settings.
@@ -252,6 +274,7 @@ impl<const D: usize> Simulation<D> {
             + vec_bytes(&self.rates)
             + vec_bytes(&self.deviator_rate)
             + vec_bytes(&self.eq_strain_rate)
+            + vec_bytes(&self.viscosity_alpha)
             + self
                 .materials
                 .iter()
@@ -286,11 +309,49 @@ impl<const D: usize> Simulation<D> {
         (self.inflow_mass_kg, self.outflow_mass_kg)
     }
 
-    /// Kinetic + internal energy, minus the boundary work and what the inflows brought, plus
-    /// what left by outflow: conserved by the equations [J].
+    /// Work of the inflow buffer on the other particles so far (the nozzle's push) [J].
+    pub fn buffer_work_j(&self) -> f64 {
+        self.buffer_work_j
+    }
+
+    /// Holds the particles `buffer` picks at the state they entered with, from now on (see
+    /// [`InflowBuffer`]).
+    pub fn set_inflow_buffer(&mut self, buffer: InflowBuffer) {
+        self.buffer = Some(buffer);
+        self.hold_buffer();
+    }
+
+    /// Zeroes the rates of the particles the buffer holds and keeps the power those rates
+    /// would have taken from the others.
+    pub(super) fn hold_buffer(&mut self) {
+        let Some(buffer) = self.buffer else {
+            return;
+        };
+        let p = &self.particles;
+        let mut power = 0.0;
+        for (i, rate) in self.rates.iter_mut().enumerate() {
+            if buffer.holds(&p.position_m[i], p.material[i]) {
+                // Left to act, these rates would add this power to the held particles; the
+                // pair loop takes it from the rest, so it is what the buffer gives them.
+                power -= p.mass_kg[i]
+                    * (p.velocity_m_s[i].dot(&rate.acceleration_m_s2) + rate.energy_rate_w_kg);
+                *rate = Rates {
+                    max_viscous_mu_m_s: rate.max_viscous_mu_m_s,
+                    ..Rates::default()
+                };
+                self.deviator_rate[i] = Matrix3::zeros();
+            }
+        }
+        self.buffer_power_w = power;
+    }
+
+    /// Kinetic + internal energy, minus the boundary and buffer work and what the inflows
+    /// brought, plus what left by outflow: conserved by the equations (up to the density
+    /// diffusion's change of density without work, when it is on) [J].
     pub fn energy_budget_j(&self) -> f64 {
         self.particles.kinetic_energy_j() + self.particles.internal_energy_j()
             - self.boundary_work_j
+            - self.buffer_work_j
             + self.outflow_energy_j
             - self.inflow_energy_j
     }
@@ -382,6 +443,7 @@ impl<const D: usize> Simulation<D> {
         }
         let half = 0.5 * dt;
         let power_before = self.dashpot_power_w();
+        let buffer_power_before = self.buffer_power_w;
         // Kick to the half step and drift.
         self.kick(half);
         let xsph = self.settings.xsph_epsilon > 0.0;
@@ -427,6 +489,8 @@ impl<const D: usize> Simulation<D> {
         self.check_finite()?;
         self.update_materials(true)?;
         self.boundary_work_j += 0.5 * dt * (power_before + self.dashpot_power_w());
+        self.buffer_work_j += 0.5 * dt * (buffer_power_before + self.buffer_power_w);
+        self.advance_viscosity_switch(dt);
         self.steps += 1;
         Ok(dt)
     }

@@ -5,6 +5,7 @@ mod eos_coolprop;
 mod eos_table;
 mod gruneisen_fit;
 mod hjc_material_point;
+mod impinging_jet;
 mod jet;
 mod kernel_normalisation;
 mod noh_rz;
@@ -34,6 +35,7 @@ pub fn all() -> Vec<Box<dyn Case>> {
         Box::new(taylor_bar::HjcRodDamage),
         Box::new(water_column::WaterColumn),
         Box::new(noh_rz::NohRz),
+        Box::new(impinging_jet::ImpingingJet),
     ];
     all.extend(jet::cases());
     all

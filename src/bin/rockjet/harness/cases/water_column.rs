@@ -40,7 +40,7 @@ const LENGTH_M: f64 = 12e-3;
 const SPEED_M_S: f64 = 100.0;
 /// The block: radius and depth three column radii (its bottom's echo returns after 6 us).
 const BLOCK_SIZE_M: f64 = 12e-3;
-const BLOCK_DENSITY_KG_M3: f64 = 2440.0;
+pub(super) const BLOCK_DENSITY_KG_M3: f64 = 2440.0;
 const BLOCK_BULK_MODULUS_PA: f64 = 16e9;
 const BLOCK_SHEAR_MODULUS_PA: f64 = 14.86e9;
 /// Cells across the column's radius, R / dx.
@@ -119,7 +119,7 @@ fn impact_pressure_pa(eos: &Gruneisen, rho0: f64, impedance: f64) -> Result<f64,
 }
 
 /// Cell centres ((i + 1/2) dx, z0 + (k + 1/2) dx) of an r-z rectangle.
-fn lattice(radius_m: f64, z0_m: f64, height_m: f64, dx: f64) -> Vec<SVector<f64, 2>> {
+pub(super) fn lattice(radius_m: f64, z0_m: f64, height_m: f64, dx: f64) -> Vec<SVector<f64, 2>> {
     let (across, up) = (
         (radius_m / dx).round() as usize,
         (height_m / dx).round() as usize,
@@ -133,7 +133,7 @@ fn lattice(radius_m: f64, z0_m: f64, height_m: f64, dx: f64) -> Vec<SVector<f64,
 }
 
 /// The elastic block of `Target::Block`.
-fn elastic_block() -> Result<LinearElastic, HarnessError> {
+pub(super) fn elastic_block() -> Result<LinearElastic, HarnessError> {
     LinearElastic::new(
         BLOCK_DENSITY_KG_M3,
         BLOCK_BULK_MODULUS_PA,

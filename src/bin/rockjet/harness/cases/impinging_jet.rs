@@ -1,0 +1,564 @@
+//! Case `impinging-jet`: the seed's round jet (radius 4 mm, the nozzle's exit state at 60 MPa,
+//! 330 K) in r-z onto a rigid wall, fed through an inlet two diameters above it, to a steady
+//! state; fitted-Grüneisen CO2 and LS-DYNA water, each with the fixed viscosity (alpha = 1,
+//! beta = 2) beside the switch and the switch with density diffusion, at three resolutions; and
+//! one run of each fluid onto the elastic block of `water-column`.
+//!
+//! Exact references (all for the case's own EOS):
+//! - wall force: the steady control-volume balance of a jet turned parallel to the wall gives
+//!   F = rho u^2 pi R^2 (the momentum flux that enters through the inlet; the wall jet leaves
+//!   radially with no axial momentum). Measured as the integral of the gauge pressure over the
+//!   wall, sum p_i V_i / (2 dx) over the fluid within two spacings of it (V = m / rho, the ring's
+//!   volume), averaged over the steady window;
+//! - stagnation pressure: the isentropic stagnation state of the jet (h0 = h + u^2 / 2 along its
+//!   isentrope, `rockjet::riemann::stagnation_pressure_pa`), against the mean pressure within
+//!   R / 8 of the stagnation point (or of the one particle nearest it), averaged over the window;
+//! - first centre pressure: the water hammer of the exact Riemann problem (the jet against its
+//!   mirror image), measured as `water-column` measures it: within R / 4 of the axis, between two
+//!   spacings above the wall and half the shock's distance from it, over 0.4-0.8 of the time
+//!   the edge release takes to reach the axis (NaN when too coarse to hold a particle there).
+//!
+//! The steady window is 8-12 R / u after the impact (the wall jet has left the region within
+//! 2 R by 4 R / u); the jet fills the inlet-to-wall gap at t = 0, its front touching the wall.
+//! The fluid leaves at r > 4 R or above twice the inlet. Writes `convergence.csv` (with the
+//! wall time of each run: the cost of each choice), `profile.csv` (the wall pressure p(r) / p0
+//! of every run), `history.csv` (force and axis pressure against time) and a plot of each.
+
+use crate::harness::tolerances::Mode;
+use crate::harness::{Case, CaseContext, HarnessError, Metric};
+use crate::io::plot::{LinePlot, Series};
+use crate::io::write_csv;
+use nalgebra::SVector;
+use rockjet::eos::gruneisen::{Gruneisen, GruneisenParameters};
+use rockjet::kernel::Kernel;
+use rockjet::riemann::{stagnation_pressure_pa, ExactRiemann, Primitive};
+use rockjet::scene::{JetInflow, Scene};
+use rockjet::sph::boundary::{InflowBuffer, MirrorKind, MirrorPlane, NonReflecting};
+use rockjet::sph::geometry::Geometry;
+use rockjet::sph::model::{MaterialModel, SolidModel};
+use rockjet::sph::particles::Particles;
+use rockjet::sph::settings::{SphSettings, ViscosityForm};
+use rockjet::sph::solver::Simulation;
+use serde::Serialize;
+use std::time::Instant;
+
+use super::water_column::{elastic_block, lattice, BLOCK_DENSITY_KG_M3};
+
+const RADIUS_M: f64 = 4e-3;
+/// Two jet diameters: the inlet sits outside the stagnation zone.
+const INLET_HEIGHT_M: f64 = 16e-3;
+/// The wall jet leaves the domain here.
+const OUTER_RADIUS_M: f64 = 3.0 * RADIUS_M;
+/// Rows of the inflow's buffer (as in the scenes: more than the kernel's reach).
+const BUFFER_ROWS: f64 = 4.0;
+/// The steady window, in R / u after the impact.
+const WINDOW_JET_TIMES: (f64, f64) = (8.0, 12.0);
+/// Density diffusion's delta when it is on (Molteni & Colagrossi 2009: 0.1).
+const DELTA: f64 = 0.1;
+/// The block: radius the outflow's, depth three jet radii (as in `water-column`).
+const BLOCK_DEPTH_M: f64 = 12e-3;
+/// Cells across the jet radius, R / dx, of the switch (the gated choice) and of the two it is
+/// compared with. The cost grows as (R / dx)^3 and more: a ring that flows out along the wall
+/// thins (its area falls as 1 / r), and so do its h and the time step.
+const CELLS_QUICK: [usize; 3] = [4, 8, 16];
+const CELLS_QUICK_COMPARED: [usize; 2] = [4, 8];
+const CELLS_FULL: [usize; 4] = [4, 8, 16, 32];
+const CELLS_FULL_COMPARED: [usize; 3] = [4, 8, 16];
+
+/// The numerical choices compared.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Numerics {
+    Fixed,
+    Switch,
+    SwitchDiffusion,
+}
+
+impl Numerics {
+    const ALL: [Numerics; 3] = [Numerics::Fixed, Numerics::Switch, Numerics::SwitchDiffusion];
+
+    fn name(self) -> &'static str {
+        match self {
+            Numerics::Fixed => "fixed alpha = 1",
+            Numerics::Switch => "switch",
+            Numerics::SwitchDiffusion => "switch + delta-SPH",
+        }
+    }
+
+    fn settings(self) -> SphSettings {
+        let fixed = SphSettings {
+            geometry: Geometry::Axisymmetric,
+            ..SphSettings::default()
+        };
+        match self {
+            Numerics::Fixed => fixed,
+            Numerics::Switch => SphSettings {
+                viscosity: ViscosityForm::Switch,
+                ..fixed
+            },
+            Numerics::SwitchDiffusion => SphSettings {
+                viscosity: ViscosityForm::Switch,
+                density_diffusion: DELTA,
+                ..fixed
+            },
+        }
+    }
+}
+
+/// A jet fluid: its EOS and the state and speed it leaves the nozzle with.
+struct JetCase {
+    name: &'static str,
+    eos: Gruneisen,
+    material: Box<dyn Fn() -> Box<dyn MaterialModel<2>>>,
+    density_kg_m3: f64,
+    energy_j_kg: f64,
+    speed_m_s: f64,
+}
+
+/// The seed's jet of `fluid` with `eos` from a scene of the seed's conditions.
+fn jet_case(name: &'static str, fluid: &str, eos: &str) -> Result<JetCase, HarnessError> {
+    let text = format!(
+        "[run]\nname = \"impinging-jet\"\ndimension = \"axisymmetric\"\nspacing_mm = 1.0\n\
+         end_time_us = 1.0\noutput_interval_us = 1.0\n[rock]\n[jet]\nfluid = \"{fluid}\"\n\
+         inlet_pressure_mpa = 60.0\ninlet_temperature_k = 330.0\neos = \"{eos}\"\n"
+    );
+    let what = format!("the {name} jet");
+    let scene = Scene::from_toml(&text)
+        .and_then(|s| s.resolve())
+        .map_err(|e| HarnessError::computation(&what, e))?;
+    let parameters = match &scene.jet.fit {
+        Some(fit) => fit.parameters,
+        None => GruneisenParameters::water_ls_dyna(),
+    };
+    let gruneisen =
+        Gruneisen::new(parameters).map_err(|e| HarnessError::computation(&what, e))?;
+    let jet = scene.jet.clone();
+    Ok(JetCase {
+        name,
+        eos: gruneisen,
+        material: Box::new(move || jet.material::<2>()),
+        density_kg_m3: scene.jet.density_kg_m3,
+        energy_j_kg: scene.jet.energy_j_kg,
+        speed_m_s: scene.flow.exit.u_m_s,
+    })
+}
+
+/// The exact references of a jet [Pa, Pa, Pa]: wall force [N], stagnation and water hammer.
+struct Exact {
+    force_n: f64,
+    stagnation_pa: f64,
+    hammer_pa: f64,
+    /// Time the edge release takes to reach the axis after the impact [s].
+    release_s: f64,
+    /// Speed of the hammer's shock away from the wall [m/s].
+    shock_speed_m_s: f64,
+}
+
+fn exact(jet: &JetCase) -> Result<Exact, HarnessError> {
+    let what = format!("the {} jet's exact values", jet.name);
+    let fail = |e: rockjet::riemann::RiemannError| HarnessError::computation(&what, e);
+    let (rho, e, u) = (jet.density_kg_m3, jet.energy_j_kg, jet.speed_m_s);
+    let at = |velocity_m_s| Primitive {
+        density_kg_m3: rho,
+        velocity_m_s,
+        energy_j_kg: e,
+    };
+    let hammer = ExactRiemann::solve(&jet.eos, at(u), at(-u)).map_err(fail)?;
+    let (shocked_density, _) = hammer.star_densities_kg_m3();
+    let shock_speed = hammer.shock_speeds_m_s().1.unwrap_or(f64::NAN);
+    // The release runs into the shocked fluid at its sound speed: R / c* after the impact.
+    let star = hammer.sample(0.0);
+    let c_star = rockjet::eos::FluidEos::state(&jet.eos, shocked_density, star.energy_j_kg)
+        .map_err(|e| HarnessError::computation(&what, e))?
+        .sound_speed_m_s;
+    Ok(Exact {
+        force_n: rho * u * u * std::f64::consts::PI * RADIUS_M * RADIUS_M,
+        stagnation_pa: stagnation_pressure_pa(&jet.eos, rho, e, u).map_err(fail)?,
+        hammer_pa: hammer.star_pressure_pa(),
+        release_s: RADIUS_M / c_star,
+        shock_speed_m_s: shock_speed,
+    })
+}
+
+#[derive(Serialize)]
+struct ConvergenceRow {
+    fluid: &'static str,
+    target: &'static str,
+    numerics: &'static str,
+    cells_across: usize,
+    dx_mm: f64,
+    particles: usize,
+    steps: u64,
+    wall_s: f64,
+    force_error: f64,
+    stagnation_error: f64,
+    hammer_error: f64,
+    energy_error_max: f64,
+}
+
+#[derive(Serialize)]
+struct ProfileRow {
+    fluid: &'static str,
+    numerics: &'static str,
+    cells_across: usize,
+    r_over_radius: f64,
+    pressure_over_stagnation: f64,
+}
+
+#[derive(Serialize)]
+struct HistoryRow {
+    fluid: &'static str,
+    numerics: &'static str,
+    time_us: f64,
+    force_over_exact: f64,
+    axis_pressure_over_stagnation: f64,
+}
+
+struct Run {
+    row: ConvergenceRow,
+    profile: Vec<ProfileRow>,
+    history: Vec<HistoryRow>,
+}
+
+/// What the jet lands on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Target {
+    Wall,
+    Block,
+}
+
+/// Mean of a sample; NaN when empty.
+fn mean(values: &[f64]) -> f64 {
+    values.iter().sum::<f64>() / values.len() as f64
+}
+
+/// The fluid's pressure at `x` by the kernel's Shepard interpolation
+/// sum_j p_j A_j W_j / sum_j A_j W_j over the fluid particles `fluid` (A = m / (2 pi r rho),
+/// the area in the r-z plane) [Pa]: at a wall, from the
+/// fluid side only (NaN where no fluid is within reach).
+fn pressure_at_pa(sim: &Simulation<2>, fluid: &[usize], x: &SVector<f64, 2>) -> f64 {
+    let p = &sim.particles;
+    let (kernel, geometry) = (sim.settings().kernel, sim.settings().geometry);
+    let (mut weighted, mut weights) = (0.0, 0.0);
+    for &j in fluid {
+        // The particle's area in the r-z plane, m / (2 pi r rho).
+        let area = p.mass_kg[j] / geometry.pair_density(&p.position_m[j], p.density_kg_m3[j]);
+        let w = kernel.w(&(x - p.position_m[j]), p.smoothing_length_m[j]) * area;
+        weighted += w * p.pressure_pa[j];
+        weights += w;
+    }
+    weighted / weights
+}
+
+/// The wall pressure at the centres r = (k + 1/2) dx of rings of width dx out to the outflow,
+/// on the surface z = `surface_m` [Pa]; 0 where no fluid is within reach.
+fn wall_pressures_pa(sim: &Simulation<2>, fluid: &[usize], surface_m: f64, dx: f64) -> Vec<f64> {
+    let reach = 2.0 * sim.particles.smoothing_length_m.iter().fold(0.0f64, |a, &b| a.max(b));
+    let near: Vec<usize> = fluid
+        .iter()
+        .copied()
+        .filter(|&i| sim.particles.position_m[i][1] - surface_m < reach)
+        .collect();
+    (0..(OUTER_RADIUS_M / dx).round() as usize)
+        .map(|k| {
+            let p = pressure_at_pa(sim, &near, &SVector::from([(k as f64 + 0.5) * dx, surface_m]));
+            if p.is_finite() {
+                p
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+fn run(
+    jet: &JetCase,
+    exact: &Exact,
+    numerics: Numerics,
+    target: Target,
+    cells: usize,
+) -> Result<Run, HarnessError> {
+    let dx = RADIUS_M / cells as f64;
+    let geometry = Geometry::Axisymmetric;
+    let u = jet.speed_m_s;
+    let (fluid_id, mut materials): (u16, Vec<Box<dyn MaterialModel<2>>>) = match target {
+        Target::Wall => (0, vec![(jet.material)()]),
+        Target::Block => (1, vec![Box::new(SolidModel::new(elastic_block()?)), (jet.material)()]),
+    };
+    let inflow_rows = JetInflow::<2> {
+        geometry,
+        row_offsets_m: (0..cells)
+            .map(|i| SVector::from([(i as f64 + 0.5) * dx, 0.0]))
+            .collect(),
+        spacing_m: dx,
+        inlet_y_m: INLET_HEIGHT_M,
+        velocity_m_s: u,
+        density_kg_m3: jet.density_kg_m3,
+        energy_j_kg: jet.energy_j_kg,
+        end_time_s: None,
+        rows_added: 0,
+    };
+    let mut inflow = inflow_rows;
+    let mut p = Particles::<2>::default();
+    for k in 0..(INLET_HEIGHT_M / dx).round() as usize {
+        let mut row = inflow.row((k as f64 + 0.5) * dx);
+        row.material.iter_mut().for_each(|m| *m = fluid_id);
+        p.extend(&row);
+    }
+    let mut mirrors = Vec::new();
+    let mut faces = Vec::new();
+    match target {
+        Target::Wall => mirrors.push(MirrorPlane {
+            axis: 1,
+            position_m: 0.0,
+            material_above: true,
+            kind: MirrorKind::FreeSlip,
+        }),
+        Target::Block => {
+            for x in lattice(OUTER_RADIUS_M, -BLOCK_DEPTH_M, BLOCK_DEPTH_M, dx) {
+                let mass = geometry.cell_mass_kg(&x, BLOCK_DENSITY_KG_M3, dx);
+                p.push(x, SVector::zeros(), mass, BLOCK_DENSITY_KG_M3, 0.0, 0);
+            }
+            faces.push(NonReflecting {
+                axis: 0,
+                position_m: OUTER_RADIUS_M,
+                outward_positive: true,
+                layer_m: dx,
+            });
+            faces.push(NonReflecting {
+                axis: 1,
+                position_m: -BLOCK_DEPTH_M,
+                outward_positive: false,
+                layer_m: dx,
+            });
+        }
+    }
+    let what = format!(
+        "{} jet ({}) at R / dx = {cells}",
+        jet.name,
+        numerics.name()
+    );
+    let fail = |e: rockjet::sph::SphError| HarnessError::computation(&what, e);
+    let started = Instant::now();
+    let mut sim = Simulation::new(p, std::mem::take(&mut materials), numerics.settings(), mirrors, faces)
+        .map_err(fail)?;
+    sim.set_inflow_buffer(InflowBuffer {
+        material: fluid_id,
+        axis: 1,
+        floor_m: INLET_HEIGHT_M - BUFFER_ROWS * dx,
+        radius_m: RADIUS_M,
+    });
+    let jet_time = RADIUS_M / u;
+    let window = (WINDOW_JET_TIMES.0 * jet_time, WINDOW_JET_TIMES.1 * jet_time);
+    let hammer_window = (0.4 * exact.release_s, 0.8 * exact.release_s);
+    let energy_start = sim.energy_budget_j();
+    let (mut energy_error_max, mut scale): (f64, f64) = (0.0, sim.particles.kinetic_energy_j());
+    let (mut forces, mut axis_pressures, mut hammers) = (Vec::new(), Vec::new(), Vec::new());
+    let mut profile_sum = vec![(0.0, 0.0); (OUTER_RADIUS_M / dx).round() as usize];
+    let mut history = Vec::new();
+    while sim.time_s() < window.1 {
+        let dt_taken = sim.step(window.1 - sim.time_s()).map_err(fail)?;
+        if sim.steps() % 500 == 0 { eprintln!("DEBUG {} {} {cells} t={:.2}us n={} dt={:.3e} wall={:.1}s lim={:?} x={:?} v={:?} rho={:.0} p={:.3e} a={:.3e} mu={:.3e} h={:.3e} c={:.0} alpha={:.3}", jet.name, numerics.name(), sim.time_s()*1e6, sim.particles.len(), dt_taken, started.elapsed().as_secs_f64(), sim.stable_dt(), sim.particles.position_m[sim.stable_dt().1].as_slice(), sim.particles.velocity_m_s[sim.stable_dt().1].as_slice(), sim.particles.density_kg_m3[sim.stable_dt().1], sim.particles.pressure_pa[sim.stable_dt().1], sim.rates()[sim.stable_dt().1].acceleration_m_s2.norm(), sim.rates()[sim.stable_dt().1].max_viscous_mu_m_s, sim.particles.smoothing_length_m[sim.stable_dt().1], sim.particles.sound_speed_m_s[sim.stable_dt().1], sim.viscosity_alpha()[sim.stable_dt().1]); }
+        let t = sim.time_s();
+        let mut rows = inflow.rows_due(t);
+        rows.material.iter_mut().for_each(|m| *m = fluid_id);
+        if !rows.is_empty() {
+            sim.add_particles(&rows).map_err(fail)?;
+        }
+        sim.remove_particles(|x, m| {
+            m == fluid_id && (x[0] > OUTER_RADIUS_M || x[1] > 2.0 * INLET_HEIGHT_M)
+        });
+        scale = scale.max(sim.inflow_kinetic_energy_j());
+        energy_error_max = energy_error_max.max((sim.energy_budget_j() - energy_start).abs() / scale);
+        let p = &sim.particles;
+        let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.material[i] == fluid_id).collect();
+        // The surface the fluid presses on: the wall, or the block's top (its highest particle).
+        let surface = match target {
+            Target::Wall => 0.0,
+            Target::Block => (0..p.len())
+                .filter(|&i| p.material[i] == 0 && p.position_m[i][0] < RADIUS_M)
+                .map(|i| p.position_m[i][1] + 0.5 * dx)
+                .fold(f64::MIN, f64::max),
+        };
+        let height = |i: usize| p.position_m[i][1] - surface;
+        let wall_pressure = wall_pressures_pa(&sim, &fluid, surface, dx);
+        let force: f64 = wall_pressure
+            .iter()
+            .enumerate()
+            .map(|(k, p)| p * std::f64::consts::TAU * (k as f64 + 0.5) * dx * dx)
+            .sum();
+        // The innermost ring's, at r = dx / 2: the stagnation point (0, 0) itself is the corner
+        // of the axis and the wall, where a ring of vanishing radius weighs without bound.
+        let axis_pa = wall_pressure[0];
+        if (hammer_window.0..=hammer_window.1).contains(&t) {
+            let plateau = 2.0 * dx..0.5 * exact.shock_speed_m_s * t;
+            let centre: Vec<f64> = fluid
+                .iter()
+                .copied()
+                .filter(|&i| p.position_m[i][0] < 0.25 * RADIUS_M && plateau.contains(&height(i)))
+                .map(|i| p.pressure_pa[i])
+                .collect();
+            if !centre.is_empty() {
+                hammers.push(mean(&centre));
+            }
+        }
+        if (window.0..=window.1).contains(&t) {
+            forces.push(force);
+            axis_pressures.push(axis_pa);
+            for (slot, p) in profile_sum.iter_mut().zip(&wall_pressure) {
+                slot.0 += p;
+                slot.1 += 1.0;
+            }
+        }
+        history.push(HistoryRow {
+            fluid: jet.name,
+            numerics: numerics.name(),
+            time_us: t * 1e6,
+            force_over_exact: force / exact.force_n,
+            axis_pressure_over_stagnation: axis_pa / exact.stagnation_pa,
+        });
+    }
+    let relative = |measured: f64, exact: f64| (measured / exact - 1.0).abs();
+    let profile = profile_sum
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, n))| *n > 0.0)
+        .map(|(bin, (sum, n))| ProfileRow {
+            fluid: jet.name,
+            numerics: numerics.name(),
+            cells_across: cells,
+            r_over_radius: (bin as f64 + 0.5) * dx / RADIUS_M,
+            pressure_over_stagnation: sum / n / exact.stagnation_pa,
+        })
+        .collect();
+    let debug_run = Run {
+        row: ConvergenceRow {
+            fluid: jet.name,
+            target: match target {
+                Target::Wall => "rigid wall",
+                Target::Block => "elastic block",
+            },
+            numerics: numerics.name(),
+            cells_across: cells,
+            dx_mm: dx * 1e3,
+            particles: sim.particles.len(),
+            steps: sim.steps(),
+            wall_s: started.elapsed().as_secs_f64(),
+            force_error: relative(mean(&forces), exact.force_n),
+            stagnation_error: relative(mean(&axis_pressures), exact.stagnation_pa),
+            hammer_error: relative(mean(&hammers), exact.hammer_pa),
+            energy_error_max,
+        },
+        profile,
+        history,
+    };
+    eprintln!("DEBUG ROW {} {} {} F {:.4} stag {:.4} ham {:.4} E {:.4} wall {:.1} steps {}", debug_run.row.fluid, debug_run.row.numerics, cells, debug_run.row.force_error, debug_run.row.stagnation_error, debug_run.row.hammer_error, debug_run.row.energy_error_max, debug_run.row.wall_s, debug_run.row.steps);
+    Ok(debug_run)
+}
+
+/// Case `impinging-jet`.
+pub struct ImpingingJet;
+
+impl Case for ImpingingJet {
+    fn name(&self) -> &'static str {
+        "impinging-jet"
+    }
+
+    fn summary(&self) -> &'static str {
+        "The seed's round jet (CO2 fitted Grüneisen, LS-DYNA water) in r-z onto a rigid wall to a steady state: wall force, stagnation and water-hammer pressure against their exact values, fixed viscosity beside the switch"
+    }
+
+    fn run(&self, ctx: &CaseContext) -> Result<Vec<Metric>, HarnessError> {
+        let cells = |numerics: Numerics| -> &[usize] {
+            match (ctx.mode, numerics) {
+                (Mode::Full, Numerics::Switch) => &CELLS_FULL,
+                (Mode::Full, _) => &CELLS_FULL_COMPARED,
+                (_, Numerics::Switch) => &CELLS_QUICK,
+                _ => &CELLS_QUICK_COMPARED,
+            }
+        };
+        let jets = [
+            jet_case("co2", "co2", "gruneisen-fitted")?,
+            jet_case("water", "water", "gruneisen-water")?,
+        ];
+        let (mut rows, mut profiles, mut histories) = (Vec::new(), Vec::new(), Vec::new());
+        let mut metrics = Vec::new();
+        let mut energy: f64 = 0.0;
+        // The finest resolution all three choices run at: the plots compare them there.
+        let cells_compared = *cells(Numerics::Fixed).last().expect("resolutions");
+        for jet in &jets {
+            let exact = exact(jet)?;
+            for numerics in Numerics::ALL {
+                let cells = cells(numerics);
+                for (k, &n) in cells.iter().enumerate() {
+                    let run = run(jet, &exact, numerics, Target::Wall, n)?;
+                    energy = energy.max(run.row.energy_error_max);
+                    let finest = k + 1 == cells.len();
+                    if finest && numerics == Numerics::Switch {
+                        let name = |what: &str| format!("{}_{what}", jet.name);
+                        metrics.push(Metric::new(name("force_error"), run.row.force_error));
+                        metrics.push(Metric::new(
+                            name("stagnation_error"),
+                            run.row.stagnation_error,
+                        ));
+                        metrics.push(Metric::new(name("hammer_error"), run.row.hammer_error));
+                    }
+                    if n == cells_compared {
+                        histories.extend(run.history);
+                    }
+                    profiles.extend(run.profile);
+                    rows.push(run.row);
+                }
+            }
+            let block = run(jet, &exact, Numerics::Switch, Target::Block, cells_compared)?;
+            metrics.push(Metric::new(
+                format!("{}_block_force_error", jet.name),
+                block.row.force_error,
+            ));
+            rows.push(block.row);
+        }
+        metrics.push(Metric::new("energy_error", energy));
+        write_csv(&ctx.dir.join("convergence.csv"), &rows)?;
+        write_csv(&ctx.dir.join("profile.csv"), &profiles)?;
+        write_csv(&ctx.dir.join("history.csv"), &histories)?;
+        let finest = cells_compared;
+        for jet in &jets {
+            let of_jet = |numerics: Numerics| Series {
+                label: format!("{}, R / dx = {finest}", numerics.name()),
+                points: profiles
+                    .iter()
+                    .filter(|r| {
+                        r.fluid == jet.name && r.numerics == numerics.name() && r.cells_across == finest
+                    })
+                    .map(|r| (r.r_over_radius, r.pressure_over_stagnation))
+                    .collect(),
+                dashed: numerics == Numerics::Fixed,
+            };
+            LinePlot {
+                title: &format!("Impinging {} jet on a rigid wall: wall pressure over the exact stagnation pressure", jet.name),
+                x_label: "r / R",
+                y_label: "p / p0",
+                log_y: false,
+                series: Numerics::ALL.into_iter().map(of_jet).collect(),
+            }
+            .write(&ctx.dir.join(format!("profile_{}.png", jet.name)))?;
+            let history = |numerics: Numerics| Series {
+                label: format!("wall force / rho u^2 pi R^2, {}", numerics.name()),
+                points: histories
+                    .iter()
+                    .filter(|r| r.fluid == jet.name && r.numerics == numerics.name())
+                    .map(|r| (r.time_us, r.force_over_exact))
+                    .collect(),
+                dashed: numerics == Numerics::Fixed,
+            };
+            LinePlot {
+                title: &format!("Impinging {} jet on a rigid wall (R / dx = {finest}): wall force over the jet's momentum flux", jet.name),
+                x_label: "t [us]",
+                y_label: "F / (rho u^2 pi R^2)",
+                log_y: false,
+                series: Numerics::ALL.into_iter().map(history).collect(),
+            }
+            .write(&ctx.dir.join(format!("history_{}.png", jet.name)))?;
+        }
+        Ok(metrics)
+    }
+}

@@ -288,7 +288,8 @@ pub fn stagnation_pressure_pa<E: FluidEos>(
     speed_m_s: f64,
 ) -> Result<f64, RiemannError> {
     let start = eos.state(density_kg_m3, energy_j_kg)?;
-    let enthalpy = |node: &IsentropeNode| node.energy_j_kg + node.pressure_pa / node.ln_density.exp();
+    let enthalpy =
+        |node: &IsentropeNode| node.energy_j_kg + node.pressure_pa / node.ln_density.exp();
     let mut node = IsentropeNode {
         ln_density: density_kg_m3.ln(),
         energy_j_kg,

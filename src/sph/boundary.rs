@@ -158,6 +158,8 @@ impl InflowBuffer {
             .filter(|&a| a != self.axis)
             .map(|a| x[a] * x[a])
             .sum();
-        material == self.material && x[self.axis] >= self.floor_m && lateral <= self.radius_m.powi(2)
+        material == self.material
+            && x[self.axis] >= self.floor_m
+            && lateral <= self.radius_m.powi(2)
     }
 }

@@ -180,7 +180,8 @@ impl<const D: usize> Simulation<D> {
         self.particles.extend(new);
         let n = self.particles.len();
         self.eq_strain_rate.resize(n, 0.0);
-        self.viscosity_alpha.resize(n, self.settings.viscosity_alpha);
+        self.viscosity_alpha
+            .resize(n, self.settings.viscosity_alpha);
         for m in &mut self.materials {
             m.resize(n);
         }
@@ -577,7 +578,7 @@ mod tests {
     use super::*;
     use crate::eos::ideal_gas::IdealGas;
     use crate::sph::boundary::MirrorKind;
-    use crate::sph::model::FluidModel;
+    use crate::sph::model::{FluidModel, MaterialModel};
     use nalgebra::SVector;
     use proptest::prelude::*;
 
@@ -774,8 +775,188 @@ mod tests {
         assert!(velocity_gradient_error(true) < 1e-12);
     }
 
+    /// A gas column of 12 x 24 particles at rest between walls with its top 4 rows a buffer
+    /// moving down at 0.2 (a piston), in the fixed or the switched viscosity.
+    fn piston(settings: SphSettings) -> Simulation<2> {
+        let mut p = Particles::default();
+        let dx = 1.0 / 12.0;
+        for k in 0..12 * 24 {
+            let (a, b) = ((k % 12) as f64, (k / 12) as f64);
+            let v = if b >= 20.0 { -0.2 } else { 0.0 };
+            p.push(
+                SVector::<f64, 2>::new((a + 0.5) * dx, (b + 0.5) * dx),
+                SVector::<f64, 2>::new(0.0, v),
+                dx * dx,
+                1.0,
+                gas().energy_j_kg(1.0, 1.0),
+                0,
+            );
+        }
+        let walls = vec![
+            wall::<2>(0, 0.0, true),
+            wall::<2>(0, 1.0, false),
+            wall::<2>(1, 0.0, true),
+        ];
+        let mut sim = Simulation::new(
+            p,
+            vec![Box::new(FluidModel {
+                min_density_kg_m3: 0.0,
+                eos: gas(),
+            })],
+            settings,
+            walls,
+            vec![],
+        )
+        .unwrap();
+        sim.set_inflow_buffer(InflowBuffer {
+            material: 0,
+            axis: 1,
+            floor_m: 20.0 * dx,
+            radius_m: 2.0,
+        });
+        sim
+    }
+
+    #[test]
+    fn a_buffer_holds_its_state_and_its_work_closes_the_energy_budget() {
+        for settings in [
+            SphSettings::default(),
+            SphSettings {
+                viscosity: crate::sph::settings::ViscosityForm::Switch,
+                density_diffusion: 0.1,
+                ..SphSettings::default()
+            },
+        ] {
+            let mut sim = piston(settings);
+            let start = sim.energy_budget_j();
+            sim.run_until(0.3, |_| {}).unwrap();
+            let p = &sim.particles;
+            // The particles still above the floor kept their entry state exactly.
+            let held: Vec<usize> = (0..p.len())
+                .filter(|&i| p.position_m[i][1] >= 20.0 / 12.0)
+                .collect();
+            assert!(!held.is_empty());
+            for &i in &held {
+                assert_eq!(p.velocity_m_s[i], SVector::<f64, 2>::new(0.0, -0.2));
+                assert_eq!(p.density_kg_m3[i], 1.0);
+            }
+            // The piston compressed the gas below it, and did work on it: the budget closes to the
+            // leapfrog's drift (1e-3 of the work; delta-SPH adds its own small share).
+            let work = sim.buffer_work_j();
+            assert!(work > 1e-3, "buffer work {work}");
+            let drift = (sim.energy_budget_j() - start).abs();
+            assert!(
+                drift < 2e-2 * work,
+                "budget drift {drift} against work {work}"
+            );
+        }
+    }
+
+    #[test]
+    fn density_diffusion_smooths_a_density_bump_and_keeps_the_volume_weighted_sum() {
+        // Gas at rest on a lattice with one dense particle: continuity alone gives no rate; the
+        // diffusion lowers the bump, raises its neighbours, and sum V_i d rho_i/dt = 0 (the pair
+        // terms are antisymmetric in V_i V_j).
+        let mut p = Particles::default();
+        let dx = 0.1;
+        for k in 0..100 {
+            let rho = if k == 55 { 1.5 } else { 1.0 };
+            let x = SVector::<f64, 2>::new((k % 10) as f64 * dx, (k / 10) as f64 * dx);
+            p.push(x, SVector::zeros(), dx * dx, rho, 2.5, 0);
+        }
+        let settings = SphSettings {
+            density_diffusion: 0.1,
+            ..SphSettings::default()
+        };
+        let model = || -> Vec<Box<dyn MaterialModel<2>>> {
+            vec![Box::new(FluidModel {
+                min_density_kg_m3: 0.0,
+                eos: gas(),
+            })]
+        };
+        let plain =
+            Simulation::new(p.clone(), model(), SphSettings::default(), vec![], vec![]).unwrap();
+        assert!(plain.rates.iter().all(|r| r.density_rate_kg_m3_s == 0.0));
+        let sim = Simulation::new(p, model(), settings, vec![], vec![]).unwrap();
+        let rate = |i: usize| sim.rates[i].density_rate_kg_m3_s;
+        assert!(rate(55) < 0.0 && rate(54) > 0.0 && rate(45) > 0.0);
+        let p = &sim.particles;
+        let (sum, scale) = (0..p.len()).fold((0.0, 0.0), |(s, a), i| {
+            let v = p.mass_kg[i] / p.density_kg_m3[i];
+            (s + v * rate(i), a + (v * rate(i)).abs())
+        });
+        assert!(sum.abs() < 1e-13 * scale, "{sum} against {scale}");
+    }
+
+    #[test]
+    fn out_of_range_settings_are_refused() {
+        for (settings, name) in [
+            (
+                SphSettings {
+                    viscosity_alpha_min: 2.0,
+                    ..SphSettings::default()
+                },
+                "viscosity_alpha_min",
+            ),
+            (
+                SphSettings {
+                    viscosity_decay: 0.0,
+                    ..SphSettings::default()
+                },
+                "viscosity_decay",
+            ),
+            (
+                SphSettings {
+                    density_diffusion: -0.1,
+                    ..SphSettings::default()
+                },
+                "density_diffusion",
+            ),
+            (
+                SphSettings {
+                    viscosity_alpha: f64::NAN,
+                    ..SphSettings::default()
+                },
+                "viscosity_alpha",
+            ),
+        ] {
+            let err = Simulation::<2>::new(Particles::default(), vec![], settings, vec![], vec![]);
+            assert!(
+                matches!(err, Err(SphError::InvalidSetting { name: n, .. }) if n == name),
+                "{name}"
+            );
+        }
+    }
+
     proptest! {
            #![proptest_config(ProptestConfig::with_cases(24))]
+
+           #[test]
+           fn the_switched_pair_loop_conserves_momentum_and_energy_to_round_off(
+               points in prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, 0.5f64..2.0, 0.1f64..1.0), 2..60),
+           ) {
+               // Each particle with its own alpha: the pair term stays symmetric.
+               let mut p = Particles::default();
+               for &(x, y, vx, vy, rho, _) in &points {
+                   p.push(SVector::<f64, 2>::new(x, y), SVector::<f64, 2>::new(vx, vy), 0.01 * rho, rho, 2.5, 0);
+               }
+               let settings = SphSettings { viscosity: crate::sph::settings::ViscosityForm::Switch, ..SphSettings::default() };
+               let mut sim = Simulation::new(p, vec![Box::new(FluidModel {
+    min_density_kg_m3: 0.0, eos: gas() })], settings, vec![], vec![]).unwrap();
+               sim.viscosity_alpha = points.iter().map(|pt| pt.5).collect();
+               sim.evaluate_rates();
+               let (mut momentum, mut scale, mut power, mut power_scale) = (SVector::<f64, 2>::zeros(), 0.0, 0.0, 0.0);
+               for (i, r) in sim.rates.iter().enumerate() {
+                   let m = sim.particles.mass_kg[i];
+                   momentum += r.acceleration_m_s2 * m;
+                   scale += (r.acceleration_m_s2 * m).norm();
+                   let work = m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2) + r.energy_rate_w_kg);
+                   power += work;
+                   power_scale += m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2).abs() + r.energy_rate_w_kg.abs());
+               }
+               prop_assert!(momentum.norm() <= 1e-13 * scale.max(1e-300), "{} vs {}", momentum.norm(), scale);
+               prop_assert!(power.abs() <= 1e-13 * power_scale.max(1e-300), "{} vs {}", power, power_scale);
+           }
 
            #[test]
            fn the_pair_loop_conserves_momentum_and_energy_to_round_off(

@@ -112,7 +112,9 @@ impl<const D: usize> Simulation<D> {
         if self.settings.viscosity != ViscosityForm::Switch {
             return;
         }
-        let switched: Vec<bool> = (0..self.particles.len()).map(|i| self.switched(i)).collect();
+        let switched: Vec<bool> = (0..self.particles.len())
+            .map(|i| self.switched(i))
+            .collect();
         let (p, rates, settings) = (&self.particles, &self.rates, &self.settings);
         self.viscosity_alpha
             .par_iter_mut()

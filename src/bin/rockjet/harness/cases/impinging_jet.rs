@@ -129,8 +129,7 @@ fn jet_case(name: &'static str, fluid: &str, eos: &str) -> Result<JetCase, Harne
         Some(fit) => fit.parameters,
         None => GruneisenParameters::water_ls_dyna(),
     };
-    let gruneisen =
-        Gruneisen::new(parameters).map_err(|e| HarnessError::computation(&what, e))?;
+    let gruneisen = Gruneisen::new(parameters).map_err(|e| HarnessError::computation(&what, e))?;
     let jet = scene.jet.clone();
     Ok(JetCase {
         name,
@@ -252,7 +251,12 @@ fn pressure_at_pa(sim: &Simulation<2>, fluid: &[usize], x: &SVector<f64, 2>) -> 
 /// The wall pressure at the centres r = (k + 1/2) dx of rings of width dx out to the outflow,
 /// on the surface z = `surface_m` [Pa]; 0 where no fluid is within reach.
 fn wall_pressures_pa(sim: &Simulation<2>, fluid: &[usize], surface_m: f64, dx: f64) -> Vec<f64> {
-    let reach = 2.0 * sim.particles.smoothing_length_m.iter().fold(0.0f64, |a, &b| a.max(b));
+    let reach = 2.0
+        * sim
+            .particles
+            .smoothing_length_m
+            .iter()
+            .fold(0.0f64, |a, &b| a.max(b));
     let near: Vec<usize> = fluid
         .iter()
         .copied()
@@ -260,7 +264,11 @@ fn wall_pressures_pa(sim: &Simulation<2>, fluid: &[usize], surface_m: f64, dx: f
         .collect();
     (0..(OUTER_RADIUS_M / dx).round() as usize)
         .map(|k| {
-            let p = pressure_at_pa(sim, &near, &SVector::from([(k as f64 + 0.5) * dx, surface_m]));
+            let p = pressure_at_pa(
+                sim,
+                &near,
+                &SVector::from([(k as f64 + 0.5) * dx, surface_m]),
+            );
             if p.is_finite() {
                 p
             } else {
@@ -282,7 +290,13 @@ fn run(
     let u = jet.speed_m_s;
     let (fluid_id, mut materials): (u16, Vec<Box<dyn MaterialModel<2>>>) = match target {
         Target::Wall => (0, vec![(jet.material)()]),
-        Target::Block => (1, vec![Box::new(SolidModel::new(elastic_block()?)), (jet.material)()]),
+        Target::Block => (
+            1,
+            vec![
+                Box::new(SolidModel::new(elastic_block()?)),
+                (jet.material)(),
+            ],
+        ),
     };
     let inflow_rows = JetInflow::<2> {
         geometry,
@@ -332,15 +346,17 @@ fn run(
             });
         }
     }
-    let what = format!(
-        "{} jet ({}) at R / dx = {cells}",
-        jet.name,
-        numerics.name()
-    );
+    let what = format!("{} jet ({}) at R / dx = {cells}", jet.name, numerics.name());
     let fail = |e: rockjet::sph::SphError| HarnessError::computation(&what, e);
     let started = Instant::now();
-    let mut sim = Simulation::new(p, std::mem::take(&mut materials), numerics.settings(), mirrors, faces)
-        .map_err(fail)?;
+    let mut sim = Simulation::new(
+        p,
+        std::mem::take(&mut materials),
+        numerics.settings(),
+        mirrors,
+        faces,
+    )
+    .map_err(fail)?;
     sim.set_inflow_buffer(InflowBuffer {
         material: fluid_id,
         axis: 1,
@@ -357,7 +373,9 @@ fn run(
     let mut history = Vec::new();
     while sim.time_s() < window.1 {
         let dt_taken = sim.step(window.1 - sim.time_s()).map_err(fail)?;
-        if sim.steps() % 500 == 0 { eprintln!("DEBUG {} {} {cells} t={:.2}us n={} dt={:.3e} wall={:.1}s lim={:?} x={:?} v={:?} rho={:.0} p={:.3e} a={:.3e} mu={:.3e} h={:.3e} c={:.0} alpha={:.3}", jet.name, numerics.name(), sim.time_s()*1e6, sim.particles.len(), dt_taken, started.elapsed().as_secs_f64(), sim.stable_dt(), sim.particles.position_m[sim.stable_dt().1].as_slice(), sim.particles.velocity_m_s[sim.stable_dt().1].as_slice(), sim.particles.density_kg_m3[sim.stable_dt().1], sim.particles.pressure_pa[sim.stable_dt().1], sim.rates()[sim.stable_dt().1].acceleration_m_s2.norm(), sim.rates()[sim.stable_dt().1].max_viscous_mu_m_s, sim.particles.smoothing_length_m[sim.stable_dt().1], sim.particles.sound_speed_m_s[sim.stable_dt().1], sim.viscosity_alpha()[sim.stable_dt().1]); }
+        if sim.steps() % 500 == 0 {
+            eprintln!("DEBUG {} {} {cells} t={:.2}us n={} dt={:.3e} wall={:.1}s lim={:?} x={:?} v={:?} rho={:.0} p={:.3e} a={:.3e} mu={:.3e} h={:.3e} c={:.0} alpha={:.3}", jet.name, numerics.name(), sim.time_s()*1e6, sim.particles.len(), dt_taken, started.elapsed().as_secs_f64(), sim.stable_dt(), sim.particles.position_m[sim.stable_dt().1].as_slice(), sim.particles.velocity_m_s[sim.stable_dt().1].as_slice(), sim.particles.density_kg_m3[sim.stable_dt().1], sim.particles.pressure_pa[sim.stable_dt().1], sim.rates()[sim.stable_dt().1].acceleration_m_s2.norm(), sim.rates()[sim.stable_dt().1].max_viscous_mu_m_s, sim.particles.smoothing_length_m[sim.stable_dt().1], sim.particles.sound_speed_m_s[sim.stable_dt().1], sim.viscosity_alpha()[sim.stable_dt().1]);
+        }
         let t = sim.time_s();
         let mut rows = inflow.rows_due(t);
         rows.material.iter_mut().for_each(|m| *m = fluid_id);
@@ -368,9 +386,12 @@ fn run(
             m == fluid_id && (x[0] > OUTER_RADIUS_M || x[1] > 2.0 * INLET_HEIGHT_M)
         });
         scale = scale.max(sim.inflow_kinetic_energy_j());
-        energy_error_max = energy_error_max.max((sim.energy_budget_j() - energy_start).abs() / scale);
+        energy_error_max =
+            energy_error_max.max((sim.energy_budget_j() - energy_start).abs() / scale);
         let p = &sim.particles;
-        let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.material[i] == fluid_id).collect();
+        let fluid: Vec<usize> = (0..p.len())
+            .filter(|&i| p.material[i] == fluid_id)
+            .collect();
         // The surface the fluid presses on: the wall, or the block's top (its highest particle).
         let surface = match target {
             Target::Wall => 0.0,
@@ -451,7 +472,18 @@ fn run(
         profile,
         history,
     };
-    eprintln!("DEBUG ROW {} {} {} F {:.4} stag {:.4} ham {:.4} E {:.4} wall {:.1} steps {}", debug_run.row.fluid, debug_run.row.numerics, cells, debug_run.row.force_error, debug_run.row.stagnation_error, debug_run.row.hammer_error, debug_run.row.energy_error_max, debug_run.row.wall_s, debug_run.row.steps);
+    eprintln!(
+        "DEBUG ROW {} {} {} F {:.4} stag {:.4} ham {:.4} E {:.4} wall {:.1} steps {}",
+        debug_run.row.fluid,
+        debug_run.row.numerics,
+        cells,
+        debug_run.row.force_error,
+        debug_run.row.stagnation_error,
+        debug_run.row.hammer_error,
+        debug_run.row.energy_error_max,
+        debug_run.row.wall_s,
+        debug_run.row.steps
+    );
     Ok(debug_run)
 }
 
@@ -527,7 +559,9 @@ impl Case for ImpingingJet {
                 points: profiles
                     .iter()
                     .filter(|r| {
-                        r.fluid == jet.name && r.numerics == numerics.name() && r.cells_across == finest
+                        r.fluid == jet.name
+                            && r.numerics == numerics.name()
+                            && r.cells_across == finest
                     })
                     .map(|r| (r.r_over_radius, r.pressure_over_stagnation))
                     .collect(),

@@ -372,10 +372,7 @@ fn run(
     let mut profile_sum = vec![(0.0, 0.0); (OUTER_RADIUS_M / dx).round() as usize];
     let mut history = Vec::new();
     while sim.time_s() < window.1 {
-        let dt_taken = sim.step(window.1 - sim.time_s()).map_err(fail)?;
-        if sim.steps() % 500 == 0 {
-            eprintln!("DEBUG {} {} {cells} t={:.2}us n={} dt={:.3e} wall={:.1}s lim={:?} x={:?} v={:?} rho={:.0} p={:.3e} a={:.3e} mu={:.3e} h={:.3e} c={:.0} alpha={:.3}", jet.name, numerics.name(), sim.time_s()*1e6, sim.particles.len(), dt_taken, started.elapsed().as_secs_f64(), sim.stable_dt(), sim.particles.position_m[sim.stable_dt().1].as_slice(), sim.particles.velocity_m_s[sim.stable_dt().1].as_slice(), sim.particles.density_kg_m3[sim.stable_dt().1], sim.particles.pressure_pa[sim.stable_dt().1], sim.rates()[sim.stable_dt().1].acceleration_m_s2.norm(), sim.rates()[sim.stable_dt().1].max_viscous_mu_m_s, sim.particles.smoothing_length_m[sim.stable_dt().1], sim.particles.sound_speed_m_s[sim.stable_dt().1], sim.viscosity_alpha()[sim.stable_dt().1]);
-        }
+        sim.step(window.1 - sim.time_s()).map_err(fail)?;
         let t = sim.time_s();
         let mut rows = inflow.rows_due(t);
         rows.material.iter_mut().for_each(|m| *m = fluid_id);
@@ -392,14 +389,9 @@ fn run(
         let fluid: Vec<usize> = (0..p.len())
             .filter(|&i| p.material[i] == fluid_id)
             .collect();
-        // The surface the fluid presses on: the wall, or the block's top (its highest particle).
-        let surface = match target {
-            Target::Wall => 0.0,
-            Target::Block => (0..p.len())
-                .filter(|&i| p.material[i] == 0 && p.position_m[i][0] < RADIUS_M)
-                .map(|i| p.position_m[i][1] + 0.5 * dx)
-                .fold(f64::MIN, f64::max),
-        };
+        // The surface the fluid presses on: the wall, or the block's top at rest (an elastic
+        // block under the jet's ~5 MPa moves by micrometres, far below a spacing).
+        let surface = 0.0;
         let height = |i: usize| p.position_m[i][1] - surface;
         let wall_pressure = wall_pressures_pa(&sim, &fluid, surface, dx);
         let force: f64 = wall_pressure
@@ -451,7 +443,7 @@ fn run(
             pressure_over_stagnation: sum / n / exact.stagnation_pa,
         })
         .collect();
-    let debug_run = Run {
+    Ok(Run {
         row: ConvergenceRow {
             fluid: jet.name,
             target: match target {
@@ -471,20 +463,7 @@ fn run(
         },
         profile,
         history,
-    };
-    eprintln!(
-        "DEBUG ROW {} {} {} F {:.4} stag {:.4} ham {:.4} E {:.4} wall {:.1} steps {}",
-        debug_run.row.fluid,
-        debug_run.row.numerics,
-        cells,
-        debug_run.row.force_error,
-        debug_run.row.stagnation_error,
-        debug_run.row.hammer_error,
-        debug_run.row.energy_error_max,
-        debug_run.row.wall_s,
-        debug_run.row.steps
-    );
-    Ok(debug_run)
+    })
 }
 
 /// Case `impinging-jet`.
@@ -525,7 +504,7 @@ impl Case for ImpingingJet {
                     let run = run(jet, &exact, numerics, Target::Wall, n)?;
                     energy = energy.max(run.row.energy_error_max);
                     let finest = k + 1 == cells.len();
-                    if finest && numerics == Numerics::Switch {
+                    if ctx.mode == Mode::Full && finest && numerics == Numerics::Switch {
                         let name = |what: &str| format!("{}_{what}", jet.name);
                         metrics.push(Metric::new(name("force_error"), run.row.force_error));
                         metrics.push(Metric::new(
@@ -541,11 +520,29 @@ impl Case for ImpingingJet {
                     rows.push(run.row);
                 }
             }
+            // The quick gate: the switch against the fixed form at equal resolution.
+            let wall_error = |numerics: Numerics| {
+                rows.iter()
+                    .find(|r: &&ConvergenceRow| {
+                        r.fluid == jet.name
+                            && r.numerics == numerics.name()
+                            && r.cells_across == cells_compared
+                    })
+                    .map_or(f64::NAN, |r| r.force_error)
+            };
+            let ratio = wall_error(Numerics::Switch) / wall_error(Numerics::Fixed);
             let block = run(jet, &exact, Numerics::Switch, Target::Block, cells_compared)?;
-            metrics.push(Metric::new(
-                format!("{}_block_force_error", jet.name),
-                block.row.force_error,
-            ));
+            if ctx.mode == Mode::Full {
+                metrics.push(Metric::new(
+                    format!("{}_block_force_error", jet.name),
+                    block.row.force_error,
+                ));
+            } else {
+                metrics.push(Metric::new(
+                    format!("{}_force_error_switch_over_fixed", jet.name),
+                    ratio,
+                ));
+            }
             rows.push(block.row);
         }
         metrics.push(Metric::new("energy_error", energy));

@@ -55,8 +55,10 @@ const BUFFER_ROWS: f64 = 4.0;
 const WINDOW_JET_TIMES: (f64, f64) = (8.0, 12.0);
 /// Density diffusion's delta when it is on (Molteni & Colagrossi 2009: 0.1).
 const DELTA: f64 = 0.1;
-/// The block: radius the outflow's, depth three jet radii (as in `water-column`).
+/// The block: depth three jet radii (as in `water-column`).
 const BLOCK_DEPTH_M: f64 = 12e-3;
+/// Spacings the block reaches beyond the outflow radius.
+const BLOCK_MARGIN_SPACINGS: f64 = 4.0;
 /// Cells across the jet radius, R / dx, of the switch (the gated choice) and of the two it is
 /// compared with. The cost grows as (R / dx)^3 and more: a ring that flows out along the wall
 /// thins (its area falls as 1 / r), and so do its h and the time step.
@@ -192,6 +194,8 @@ struct ConvergenceRow {
     stagnation_error: f64,
     hammer_error: f64,
     energy_error_max: f64,
+    /// Why the run stopped early (empty when it reached the window's end).
+    failure: String,
 }
 
 #[derive(Serialize)]
@@ -288,7 +292,7 @@ fn run(
     let dx = RADIUS_M / cells as f64;
     let geometry = Geometry::Axisymmetric;
     let u = jet.speed_m_s;
-    let (fluid_id, mut materials): (u16, Vec<Box<dyn MaterialModel<2>>>) = match target {
+    let (fluid_id, materials): (u16, Vec<Box<dyn MaterialModel<2>>>) = match target {
         Target::Wall => (0, vec![(jet.material)()]),
         Target::Block => (
             1,
@@ -328,13 +332,16 @@ fn run(
             kind: MirrorKind::FreeSlip,
         }),
         Target::Block => {
-            for x in lattice(OUTER_RADIUS_M, -BLOCK_DEPTH_M, BLOCK_DEPTH_M, dx) {
+            // The block reaches past the outflow radius, so the fluid leaves before its side
+            // face's dashpot (which acts on every particle in its layer) would brake it.
+            let block_radius = OUTER_RADIUS_M + BLOCK_MARGIN_SPACINGS * dx;
+            for x in lattice(block_radius, -BLOCK_DEPTH_M, BLOCK_DEPTH_M, dx) {
                 let mass = geometry.cell_mass_kg(&x, BLOCK_DENSITY_KG_M3, dx);
                 p.push(x, SVector::zeros(), mass, BLOCK_DENSITY_KG_M3, 0.0, 0);
             }
             faces.push(NonReflecting {
                 axis: 0,
-                position_m: OUTER_RADIUS_M,
+                position_m: block_radius,
                 outward_positive: true,
                 layer_m: dx,
             });
@@ -347,16 +354,9 @@ fn run(
         }
     }
     let what = format!("{} jet ({}) at R / dx = {cells}", jet.name, numerics.name());
-    let fail = |e: rockjet::sph::SphError| HarnessError::computation(&what, e);
     let started = Instant::now();
-    let mut sim = Simulation::new(
-        p,
-        std::mem::take(&mut materials),
-        numerics.settings(),
-        mirrors,
-        faces,
-    )
-    .map_err(fail)?;
+    let mut sim = Simulation::new(p, materials, numerics.settings(), mirrors, faces)
+        .map_err(|e| HarnessError::computation(&what, e))?;
     sim.set_inflow_buffer(InflowBuffer {
         material: fluid_id,
         axis: 1,
@@ -371,14 +371,24 @@ fn run(
     let (mut forces, mut axis_pressures, mut hammers) = (Vec::new(), Vec::new(), Vec::new());
     let mut profile_sum = vec![(0.0, 0.0); (OUTER_RADIUS_M / dx).round() as usize];
     let mut history = Vec::new();
+    let mut failure = String::new();
     while sim.time_s() < window.1 {
-        sim.step(window.1 - sim.time_s()).map_err(fail)?;
         let t = sim.time_s();
         let mut rows = inflow.rows_due(t);
         rows.material.iter_mut().for_each(|m| *m = fluid_id);
-        if !rows.is_empty() {
-            sim.add_particles(&rows).map_err(fail)?;
+        let stepped = sim.step(window.1 - t).and_then(|_| {
+            if rows.is_empty() {
+                Ok(())
+            } else {
+                sim.add_particles(&rows)
+            }
+        });
+        // A run that breaks down is a result: its row says how, its errors are NaN.
+        if let Err(e) = stepped {
+            failure = e.to_string();
+            break;
         }
+        let t = sim.time_s();
         sim.remove_particles(|x, m| {
             m == fluid_id && (x[0] > OUTER_RADIUS_M || x[1] > 2.0 * INLET_HEIGHT_M)
         });
@@ -430,7 +440,13 @@ fn run(
             axis_pressure_over_stagnation: axis_pa / exact.stagnation_pa,
         });
     }
-    let relative = |measured: f64, exact: f64| (measured / exact - 1.0).abs();
+    let relative = |measured: f64, exact: f64| {
+        if failure.is_empty() {
+            (measured / exact - 1.0).abs()
+        } else {
+            f64::NAN
+        }
+    };
     let profile = profile_sum
         .iter()
         .enumerate()
@@ -460,6 +476,7 @@ fn run(
             stagnation_error: relative(mean(&axis_pressures), exact.stagnation_pa),
             hammer_error: relative(mean(&hammers), exact.hammer_pa),
             energy_error_max,
+            failure,
         },
         profile,
         history,
@@ -531,6 +548,7 @@ impl Case for ImpingingJet {
                     .map_or(f64::NAN, |r| r.force_error)
             };
             let ratio = wall_error(Numerics::Switch) / wall_error(Numerics::Fixed);
+            // Its energy budget is not in `energy`: see the gate's reason.
             let block = run(jet, &exact, Numerics::Switch, Target::Block, cells_compared)?;
             if ctx.mode == Mode::Full {
                 metrics.push(Metric::new(

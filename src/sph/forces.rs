@@ -35,7 +35,7 @@
 //! Each particle gathers over its neighbours in the grid's fixed order and writes only its own
 //! rates: the result does not depend on the number of threads.
 
-use super::geometry::Geometry;
+use super::geometry::{ring_radius_m, Geometry};
 use super::neighbours::CellGrid;
 use super::settings::{SphSettings, ViscosityForm};
 use super::vec_bytes;
@@ -113,7 +113,7 @@ pub struct Rates<const D: usize> {
     pub xsph_m_s: SVector<f64, D>,
     /// Largest |mu_ij| of the viscosity over neighbours, for the viscous time-step limit [m/s].
     pub max_viscous_mu_m_s: f64,
-    /// The lattice's radial moment sum_j (m_j / rho_j) (x_j - x_i)_0 dW_ij/dx_i,0 [-] (1 in the
+    /// The lattice's radial moment sum_j (m_j / rho_j) (|x_j,0| - x_i,0) dW_ij/dx_i,0 [-] (1 in the
     /// continuum), which the axisymmetric hoop terms use; 0 in the planar geometry. Used within
     /// the evaluation that computes it, so not kept in checkpoints.
     pub radial_moment: f64,
@@ -241,7 +241,10 @@ fn particle_rates<const D: usize>(
             pair += (r_i + f.artificial_stress[j]) * ratio.powf(ARTIFICIAL_STRESS_EXPONENT);
         }
         if axisymmetric {
-            out.radial_moment -= mj / rho_j * r[0] * grad[0];
+            // |r_j|: an axis ghost is the ring itself, its mass that of radius |r_j|, as the pair
+            // sums see it; so a uniform stress balances up to the axis.
+            let radial_offset = ring_radius_m(&f.position_m[j]) - xi[0];
+            out.radial_moment += mj / rho_j * radial_offset * grad[0];
         }
         let force = pair * grad;
         out.acceleration_m_s2 += force * mj;

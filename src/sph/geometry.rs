@@ -24,12 +24,14 @@
 //! - (A3) de_i/dt += sigma_tt,i v_r,i N_i / (rho_i r_i),
 //!
 //! with sigma_tt = S_tt - p, the deviator's third diagonal component, and
-//! N_i = sum_j (m_j / eta_j) (r_j - r_i) dW_ij/dr_i the lattice's radial moment (1 in the
+//! N_i = sum_j (m_j / eta_j) (|r_j| - r_i) dW_ij/dr_i the lattice's radial moment (1 in the
 //! continuum): with it the hoop term is the pair loop's own discrete 1/r, and a uniform stress is
 //! in exact equilibrium on a uniform lattice (the pair sum of a uniform stress is
-//! -sigma N / (rho r) there). This consistency factor is this code's; measured against the
-//! continuum 1/r, it halves the density drift of a gas at rest near the axis (6 % against 12 %)
-//! and leaves `noh-rz` and `water-column` within their gates either way. The strain rate the solids
+//! -sigma N / (rho r) there). The |r_j| matters within 2h of the axis: an axis ghost at -r_k is
+//! the ring r_k itself, and its mass in the pair sums is that ring's, so the pair loop's estimate
+//! of d eta/dr sees |r_j|; the moment must see the same. This consistency factor is this code's;
+//! measured on a gas at rest in a closed cylinder, the density drift at the axis is 1e-12 with it,
+//! 6.2 % with the ghosts' signed r_j and 12 % with the continuum 1/r. The strain rate the solids
 //! see has the hoop component D_tt = v_r / r beside the r-z velocity gradient. h follows the
 //! particle's area: h = smoothing_factor sqrt(m / eta).
 //!
@@ -426,20 +428,18 @@ mod uniform_state {
     }
 
     #[test]
-    fn a_gas_at_rest_stays_at_rest_in_the_interior_and_settles_at_the_axis() {
-        // Rules: in the interior (2h from the axis and the walls) the state stays at rest and
-        // uniform to 1 % of c and of rho at the two finest lattices (the hoop term balances a
-        // uniform stress exactly on a uniform lattice; what remains are waves from the axis and
-        // the walls). Within 2h of the axis the first rings move off it to a nearby equilibrium
-        // (speed below 1e-3 c at the finest) with a density error bounded by 10 %: the axis
-        // weakness, measured (6.2 % at every lattice here; 12 % with the continuum 1/r in the
-        // hoop term). A first version of this test also asked the interior speed to halve per
-        // doubling; it fell from 5.0e-3 to 1.6e-3 to 1.2e-3 c, and that rule was dropped.
+    fn a_gas_at_rest_stays_at_rest_up_to_the_axis() {
+        // Rule: the state stays at rest and uniform to round-off (1e-10 of c and of rho), at the
+        // axis as in the interior: the pair sums see an axis ghost as the ring itself (mass and
+        // radius |r|), and the hoop term's radial moment uses the same |r|, so a uniform stress
+        // balances exactly on a uniform lattice. (Changed after a result: the rule was 1 % in the
+        // interior and 10 % at the axis while the moment used the ghost's signed r, with which the
+        // axis density drifted by 6.2 %; with |r| it stays at 1e-12.)
         let runs: Vec<(Drift, Drift)> = [10, 20, 40].into_iter().map(drift).collect();
-        for (_, interior) in &runs[1..] {
-            assert!(interior.speed < 1e-2 && interior.density < 1e-2, "{runs:?}");
+        for (axis, interior) in &runs {
+            for region in [axis, interior] {
+                assert!(region.speed < 1e-10 && region.density < 1e-10, "{runs:?}");
+            }
         }
-        let (axis, _) = runs[2];
-        assert!(axis.speed < 1e-3 && axis.density < 0.1, "{runs:?}");
     }
 }

@@ -928,6 +928,21 @@ mod tests {
         }
     }
 
+    /// |sum m a| with its scale sum |m a|, and sum m (v.a + de/dt) with its scale: both sums vanish
+    /// to round-off when the pair loop conserves momentum and energy.
+    fn pair_loop_balance(sim: &Simulation<2>) -> (f64, f64, f64, f64) {
+        let (mut momentum, mut scale, mut power, mut power_scale) =
+            (SVector::<f64, 2>::zeros(), 0.0, 0.0, 0.0);
+        for (i, r) in sim.rates.iter().enumerate() {
+            let (m, v) = (sim.particles.mass_kg[i], sim.particles.velocity_m_s[i]);
+            momentum += r.acceleration_m_s2 * m;
+            scale += (r.acceleration_m_s2 * m).norm();
+            power += m * (v.dot(&r.acceleration_m_s2) + r.energy_rate_w_kg);
+            power_scale += m * (v.dot(&r.acceleration_m_s2).abs() + r.energy_rate_w_kg.abs());
+        }
+        (momentum.norm(), scale, power, power_scale)
+    }
+
     proptest! {
            #![proptest_config(ProptestConfig::with_cases(24))]
 
@@ -945,16 +960,8 @@ mod tests {
     min_density_kg_m3: 0.0, eos: gas() })], settings, vec![], vec![]).unwrap();
                sim.viscosity_alpha = points.iter().map(|pt| pt.5).collect();
                sim.evaluate_rates();
-               let (mut momentum, mut scale, mut power, mut power_scale) = (SVector::<f64, 2>::zeros(), 0.0, 0.0, 0.0);
-               for (i, r) in sim.rates.iter().enumerate() {
-                   let m = sim.particles.mass_kg[i];
-                   momentum += r.acceleration_m_s2 * m;
-                   scale += (r.acceleration_m_s2 * m).norm();
-                   let work = m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2) + r.energy_rate_w_kg);
-                   power += work;
-                   power_scale += m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2).abs() + r.energy_rate_w_kg.abs());
-               }
-               prop_assert!(momentum.norm() <= 1e-13 * scale.max(1e-300), "{} vs {}", momentum.norm(), scale);
+               let (momentum, scale, power, power_scale) = pair_loop_balance(&sim);
+               prop_assert!(momentum <= 1e-13 * scale.max(1e-300), "{} vs {}", momentum, scale);
                prop_assert!(power.abs() <= 1e-13 * power_scale.max(1e-300), "{} vs {}", power, power_scale);
            }
 
@@ -969,16 +976,8 @@ mod tests {
                }
                let sim = Simulation::new(p, vec![Box::new(FluidModel {
     min_density_kg_m3: 0.0, eos: gas() })], SphSettings::default(), vec![], vec![]).unwrap();
-               let (mut momentum, mut scale, mut power, mut power_scale) = (SVector::<f64, 2>::zeros(), 0.0, 0.0, 0.0);
-               for (i, r) in sim.rates.iter().enumerate() {
-                   let m = sim.particles.mass_kg[i];
-                   momentum += r.acceleration_m_s2 * m;
-                   scale += (r.acceleration_m_s2 * m).norm();
-                   let work = m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2) + r.energy_rate_w_kg);
-                   power += work;
-                   power_scale += m * (sim.particles.velocity_m_s[i].dot(&r.acceleration_m_s2).abs() + r.energy_rate_w_kg.abs());
-               }
-               prop_assert!(momentum.norm() <= 1e-13 * scale.max(1e-300), "{} vs {}", momentum.norm(), scale);
+               let (momentum, scale, power, power_scale) = pair_loop_balance(&sim);
+               prop_assert!(momentum <= 1e-13 * scale.max(1e-300), "{} vs {}", momentum, scale);
                prop_assert!(power.abs() <= 1e-13 * power_scale.max(1e-300), "{} vs {}", power, power_scale);
            }
 

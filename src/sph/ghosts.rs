@@ -48,7 +48,8 @@ impl<const D: usize> Simulation<D> {
         let mut artificial = std::mem::take(&mut self.fields.artificial_stress);
         artificial.clear();
         artificial.extend((0..n).map(|i| self.artificial_stress(i)));
-        let alphas = self.pair_alphas();
+        let mut alphas = std::mem::take(&mut self.fields.viscosity_alpha);
+        self.fill_pair_alphas(&mut alphas);
         let p = &self.particles;
         let f = &mut self.fields;
         f.position_m.clone_from(&p.position_m);

@@ -17,3 +17,5 @@ pub mod quadrature;
 pub mod riemann;
 pub mod scene;
 pub mod sph;
+#[cfg(test)]
+mod testing;

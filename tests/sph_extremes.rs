@@ -1,6 +1,6 @@
 //! The SPH solver at the extremes the jets reach: the highest wall-impact speed, a near-vacuum
 //! double rarefaction, and material pulled into tension. Each run must end with finite fields
-//! or a typed error, never NaN or a panic.
+//! (measured: every one does, so an error here is a failure, not an accepted outcome).
 
 use nalgebra::SVector;
 use rockjet::eos::gruneisen::{Gruneisen, GruneisenParameters};
@@ -40,15 +40,11 @@ fn assert_finite(sim: &Simulation<1>) {
     }
 }
 
-/// Finite fields on success; on failure, one of the solver's typed errors.
-fn finite_or_typed(sim: &mut Simulation<1>, end_s: f64) -> Option<SphError> {
-    match sim.run_until(end_s, |_| {}) {
-        Ok(()) => {
-            assert_finite(sim);
-            None
-        }
-        Err(e) => Some(e),
-    }
+/// Runs to `end_s`; the fields must then be finite.
+fn ends_finite(sim: &mut Simulation<1>, end_s: f64) -> Result<(), SphError> {
+    sim.run_until(end_s, |_| {})?;
+    assert_finite(sim);
+    Ok(())
 }
 
 #[test]
@@ -78,7 +74,7 @@ fn water_at_345_m_s_onto_a_wall_reaches_the_exact_plateau() {
     )
     .unwrap();
     let t = 40e-6;
-    assert!(finite_or_typed(&mut sim, t).is_none());
+    assert_eq!(ends_finite(&mut sim, t), Ok(()));
     let at = |u| Primitive {
         density_kg_m3: 1000.0,
         velocity_m_s: u,
@@ -103,7 +99,7 @@ fn water_at_345_m_s_onto_a_wall_reaches_the_exact_plateau() {
 }
 
 #[test]
-fn einfeldt_near_vacuum_double_rarefaction_is_finite_or_a_typed_error() {
+fn einfeldt_near_vacuum_double_rarefaction_ends_with_finite_fields() {
     // Toro's test 2 (Einfeldt et al. 1991): u = -2 | +2, rho = 1, p = 0.4; p* = 0.00189.
     let gas = IdealGas::new(1.4).unwrap();
     let e = gas.energy_j_kg(1.0, 0.4);
@@ -124,31 +120,22 @@ fn einfeldt_near_vacuum_double_rarefaction_is_finite_or_a_typed_error() {
         vec![],
     )
     .unwrap();
-    if let Some(error) = finite_or_typed(&mut sim, 0.15) {
-        assert!(
-            matches!(
-                error,
-                SphError::Fluid { .. } | SphError::TimeStepCollapsed { .. }
-            ),
-            "{error}"
-        );
-    } else {
-        // The centre empties. SPH does not resolve the near-vacuum: the innermost particle
-        // (x = 0.588 at 400 particles) keeps rho = 0.21 where the exact fan has 0.04, because its
-        // kernel spans the gap. The check is only that the expansion happened, to the fan's
-        // depth: at least a factor 3 below the initial density.
-        let innermost = (0..sim.particles.len())
-            .min_by(|&a, &b| {
-                let d = |i: usize| (sim.particles.position_m[i][0] - 0.5).abs();
-                d(a).total_cmp(&d(b))
-            })
-            .unwrap();
-        assert!(sim.particles.density_kg_m3[innermost] < 1.0 / 3.0);
-    }
+    assert_eq!(ends_finite(&mut sim, 0.15), Ok(()));
+    // The centre empties. SPH does not resolve the near-vacuum: the innermost particle
+    // (x = 0.588 at 400 particles) keeps rho = 0.21 where the exact fan has 0.04, because its
+    // kernel spans the gap. The check is only that the expansion happened, to the fan's
+    // depth: at least a factor 3 below the initial density.
+    let innermost = (0..sim.particles.len())
+        .min_by(|&a, &b| {
+            let d = |i: usize| (sim.particles.position_m[i][0] - 0.5).abs();
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    assert!(sim.particles.density_kg_m3[innermost] < 1.0 / 3.0);
 }
 
 #[test]
-fn water_pulled_apart_is_finite_or_a_typed_error() {
+fn water_pulled_apart_ends_finite_in_tension() {
     // Two halves receding at 50 m/s: the expanded Grüneisen branch in deep tension.
     let water = Gruneisen::new(GruneisenParameters::water_ls_dyna()).unwrap();
     assert!(
@@ -172,15 +159,15 @@ fn water_pulled_apart_is_finite_or_a_typed_error() {
         vec![],
     )
     .unwrap();
-    if let Some(error) = finite_or_typed(&mut sim, 50e-6) {
-        assert!(
-            matches!(
-                error,
-                SphError::Fluid { .. } | SphError::TimeStepCollapsed { .. }
-            ),
-            "{error}"
-        );
-    }
+    assert_eq!(ends_finite(&mut sim, 50e-6), Ok(()));
+    // The halves pull the middle into tension: the expanded branch carries it.
+    let least = sim
+        .particles
+        .pressure_pa
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    assert!(least < 0.0, "no tension reached: least pressure {least} Pa");
 }
 
 #[test]
@@ -207,7 +194,7 @@ fn hjc_rock_in_tension_fails_to_full_damage_with_finite_fields() {
         vec![],
     )
     .unwrap();
-    assert!(finite_or_typed(&mut sim, 20e-6).is_none());
+    assert_eq!(ends_finite(&mut sim, 20e-6), Ok(()));
     let p = &sim.particles;
     let tensile_strength = HjcParameters::default().tensile_strength_pa;
     assert!(p
@@ -265,9 +252,7 @@ fn tabulated_co2_columns_colliding_reach_the_real_fluid_riemann_plateau() {
     )
     .unwrap();
     let t = 60e-6;
-    if let Some(e) = finite_or_typed(&mut sim, t) {
-        panic!("{e}");
-    }
+    assert_eq!(ends_finite(&mut sim, t), Ok(()));
     let at = |u| Primitive {
         density_kg_m3: rho,
         velocity_m_s: u,

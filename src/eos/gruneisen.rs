@@ -277,6 +277,8 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(crate::testing::proptest_config(256))]
+
         #[test]
         fn derivatives_match_finite_differences(rho in 800.0f64..1400.0, e in -2e5f64..5e5) {
             // The branches meet at mu = 0 with equal slope but unequal curvature, so a central

@@ -357,7 +357,7 @@ fn check_derivatives(model: &HelmholtzModel, delta: f64, tau: f64) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(crate::testing::proptest_config(200))]
 
     #[test]
     fn analytic_derivatives_match_finite_differences(
@@ -423,7 +423,9 @@ proptest! {
         let fluid = if water { &iapws95::WATER } else { &span_wagner::CO2 };
         let state = match fluid.state_tp(t, 10f64.powf(log_p)) {
             Ok(state) => state,
-            Err(_) => return Ok(()),
+            // Below the triple point or above the melting line: no fluid state to invert.
+            Err(EosError::OutOfRange { name: "T", .. } | EosError::Solid { .. }) => return Ok(()),
+            Err(e) => return Err(TestCaseError::fail(e.to_string())),
         };
         let back = fluid.state_rho_e(state.density_kg_m3, state.energy_j_kg, None)
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
@@ -611,7 +613,7 @@ fn acentric_factors_follow_from_the_saturation_curve() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(100))]
+    #![proptest_config(crate::testing::proptest_config(100))]
 
     #[test]
     fn fixed_temperature_evaluation_equals_the_full_residual(

@@ -201,6 +201,8 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(crate::testing::proptest_config(256))]
+
         #[test]
         fn integral_is_one(k in kernel_strategy(), h in 1e-3f64..1e3) {
             for value in [radial_integral::<_, 1>(&k, h), radial_integral::<_, 2>(&k, h), radial_integral::<_, 3>(&k, h)] {

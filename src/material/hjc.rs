@@ -846,6 +846,8 @@ mod tests {
         use proptest::prelude::*;
 
         proptest! {
+            #![proptest_config(crate::testing::proptest_config(256))]
+
             #[test]
             fn every_finite_step_gives_finite_bounded_answers_on_the_yield_surface(
                 mu in -0.5f64..2.0,

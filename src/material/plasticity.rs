@@ -674,6 +674,8 @@ mod tests {
         use proptest::prelude::*;
 
         proptest! {
+            #![proptest_config(crate::testing::proptest_config(256))]
+
             #[test]
             fn returns_land_on_the_hardened_yield_surface(
                 trial in 0.0f64..1e11,

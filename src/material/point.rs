@@ -535,7 +535,7 @@ mod tests {
         }
 
         proptest! {
-            #![proptest_config(ProptestConfig::with_cases(64))]
+            #![proptest_config(crate::testing::proptest_config(64))]
             #[test]
             fn every_path_and_rate_from_1e_6_to_1e6_gives_finite_rows_or_a_typed_error(
                 strain_max in prop_oneof![-0.5f64..-1e-4, 1e-4f64..0.5],

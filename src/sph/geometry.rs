@@ -193,7 +193,7 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(64))]
+        #![proptest_config(crate::testing::proptest_config(64))]
         #[test]
         fn the_rates_conserve_z_momentum_and_energy_to_round_off(
             points in prop::collection::vec(

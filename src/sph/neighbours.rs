@@ -192,6 +192,8 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(crate::testing::proptest_config(256))]
+
         #[test]
         fn agrees_with_brute_force_in_3d(
             points in prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0, -0.3f64..0.3), 1..300),

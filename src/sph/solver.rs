@@ -944,7 +944,7 @@ mod tests {
     }
 
     proptest! {
-           #![proptest_config(ProptestConfig::with_cases(24))]
+           #![proptest_config(crate::testing::proptest_config(24))]
 
            #[test]
            fn the_switched_pair_loop_conserves_momentum_and_energy_to_round_off(

@@ -75,6 +75,7 @@ fn a_run_killed_midway_and_resumed_ends_bitwise_like_one_without_a_break() {
     child.wait().unwrap();
     assert!(b.join("checkpoint.bin").exists());
     let killed_at_rows = lines(&b.join("time_series.csv"));
+    assert!(killed_at_rows < 1 + 31, "the kill landed after the end");
     let out = rockjet(&[
         "run",
         path.to_str().unwrap(),
@@ -83,8 +84,42 @@ fn a_run_killed_midway_and_resumed_ends_bitwise_like_one_without_a_break() {
     ]);
     succeeds(&out);
     assert_same_outputs(&a, &b, "snapshot_0030.vtu");
-    // Said so that a child that outran the kill shows in the log (the comparison still holds).
-    eprintln!("killed with {killed_at_rows} of 32 lines written");
+    assert_resumed_midway(&out, &b, 150.0);
+}
+
+/// The number after `key` in `text`.
+fn number_after(text: &str, key: &str) -> f64 {
+    let at = text
+        .find(key)
+        .unwrap_or_else(|| panic!("no {key:?} in {text}"))
+        + key.len();
+    let word: String = text[at..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || *c == '.' || *c == 'e' || *c == '-')
+        .collect();
+    word.parse()
+        .unwrap_or_else(|_| panic!("{word:?} after {key:?}"))
+}
+
+/// The resumed run started from its checkpoint's time, strictly between 0 and the end, and
+/// stepped only from there: not a run from t = 0 that happened to end alike.
+fn assert_resumed_midway(resumed: &Output, dir: &Path, end_us: f64) {
+    let said = String::from_utf8_lossy(&resumed.stderr);
+    let checkpoint_us = number_after(&said, "at t = ");
+    assert!(
+        checkpoint_us > 0.0 && checkpoint_us < end_us,
+        "checkpoint at {checkpoint_us} us"
+    );
+    let summary = std::fs::read_to_string(dir.join("summary.txt")).unwrap();
+    assert_eq!(number_after(&summary, "from t = "), checkpoint_us);
+    let (total, in_this_run) = (
+        number_after(&summary, "steps "),
+        number_after(&summary, "("),
+    );
+    assert!(
+        in_this_run > 0.0 && in_this_run < total,
+        "{in_this_run} of {total} steps in the resumed run"
+    );
 }
 
 /// Runs the scene in `dir` to its end into `a`, and into `b` stopped at 7 us and resumed: the
@@ -117,6 +152,7 @@ fn stop_at_7_us_and_resume(dir: &Path) -> PathBuf {
     ]);
     succeeds(&out);
     assert_same_outputs(&a, &b, "snapshot_0005.vtu");
+    assert_resumed_midway(&out, &b, 20.0);
     b
 }
 
@@ -146,14 +182,25 @@ fn a_run_stopped_early_resumes_bitwise_and_bad_resumes_exit_2() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("another rock"));
-    std::fs::write(b.join("checkpoint.bin"), b"RJCKPT01 and then rubbish").unwrap();
-    let out = rockjet(&[
-        "run",
-        path.to_str().unwrap(),
-        "--resume",
-        b.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
+    // Cut at every 1/16 of its length, or with one flipped bit: each refused with exit 2.
+    let good = std::fs::read(b.join("checkpoint.bin")).unwrap();
+    let flipped = {
+        let mut bytes = good.clone();
+        bytes[good.len() / 3] ^= 0x04;
+        bytes
+    };
+    let damaged = (0..16).map(|k| good[..k * good.len() / 16].to_vec());
+    for bytes in damaged.chain([flipped]) {
+        std::fs::write(b.join("checkpoint.bin"), &bytes).unwrap();
+        let out = rockjet(&[
+            "run",
+            path.to_str().unwrap(),
+            "--resume",
+            b.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{} bytes", bytes.len());
+        assert!(String::from_utf8_lossy(&out.stderr).contains("checkpoint"));
+    }
 }
 
 #[test]

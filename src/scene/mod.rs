@@ -168,34 +168,55 @@ eos = "seed-table1"
         let saved = sim.save_checkpoint(&[]);
         let (mut target, _) = scene.resolve().unwrap().build::<2>().unwrap();
         let before = target.save_checkpoint(&[]);
-        for cut in [0, 5, 8, 40, saved.len() / 2, saved.len() - 1] {
+        // Cut at every 1/16 of its length, and one byte short: each refused.
+        for cut in (0..16)
+            .map(|k| k * saved.len() / 16)
+            .chain([5, saved.len() - 1])
+        {
             assert!(
                 target.restore_checkpoint(&saved[..cut]).is_err(),
                 "cut at {cut}"
             );
         }
-        let mut longer = saved.clone();
-        longer.push(0);
-        assert!(matches!(
-            target.restore_checkpoint(&longer),
-            Err(CheckpointError::Trailing { extra_bytes: 1 })
-        ));
         let mut bad = saved.clone();
         bad[0] = b'X';
         assert_eq!(target.restore_checkpoint(&bad), Err(CheckpointError::Magic));
-        // The particle count (bytes 24..32) beyond the file, and a NaN mass.
-        let mut bad = saved.clone();
+        // Any flipped bit past the magic is caught by the checksum.
+        for at in (8..saved.len()).step_by(saved.len() / 64) {
+            let mut bad = saved.clone();
+            bad[at] ^= 0x10;
+            assert_eq!(
+                target.restore_checkpoint(&bad),
+                Err(CheckpointError::Checksum),
+                "byte {at}"
+            );
+        }
+        // The checks behind the checksum, on altered files with a matching checksum: a trailing
+        // byte, the particle count (bytes 24..32) beyond the file, and a NaN mass.
+        let sealed = |mut body: Vec<u8>| {
+            let checksum = crate::sph::checkpoint::fnv1a(&body);
+            body.extend_from_slice(&checksum.to_le_bytes());
+            body
+        };
+        let body = saved[..saved.len() - 8].to_vec();
+        let mut longer = body.clone();
+        longer.push(0);
+        assert!(matches!(
+            target.restore_checkpoint(&sealed(longer)),
+            Err(CheckpointError::Trailing { extra_bytes: 1 })
+        ));
+        let mut bad = body.clone();
         bad[24..32].copy_from_slice(&u64::MAX.to_le_bytes());
         assert!(matches!(
-            target.restore_checkpoint(&bad),
+            target.restore_checkpoint(&sealed(bad)),
             Err(CheckpointError::Particles { .. })
         ));
         let n = sim.particles.len();
         let mass = 8 * (5 + 4 * n);
-        let mut bad = saved.clone();
+        let mut bad = body.clone();
         bad[mass..mass + 8].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
         assert_eq!(
-            target.restore_checkpoint(&bad),
+            target.restore_checkpoint(&sealed(bad)),
             Err(CheckpointError::NonFinite { field: "mass_kg" })
         );
         assert_eq!(target.save_checkpoint(&[]), before);

@@ -21,7 +21,7 @@
 
 use super::{JetInflow, ProbePoint, ResolvedScene, RockDomain, SceneError, ROCK};
 use crate::morphology::{measure_pit, pit_profile, PitMeasures, RockPoint};
-use crate::sph::checkpoint::CheckpointError;
+use crate::sph::checkpoint::{fnv1a, CheckpointError};
 use crate::sph::solver::Simulation;
 use crate::sph::SphError;
 use nalgebra::SVector;
@@ -113,12 +113,7 @@ impl<const D: usize> JetRun<D> {
             .filter(|&&m| m == ROCK)
             .count();
         let initial_mass_kg = sim.particles.mass_kg.iter().sum();
-        let fingerprint = sim
-            .save_checkpoint(&[])
-            .iter()
-            .fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-            });
+        let fingerprint = fnv1a(&sim.save_checkpoint(&[]));
         Ok(Self {
             sim,
             inflow,

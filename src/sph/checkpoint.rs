@@ -7,8 +7,10 @@
 //! the 3 x 3 deviator, material id), the rates, the deviator rate, the equivalent strain rate, the
 //! viscosity alphas, the time, the step count, the energy and mass accounts (with the inflow
 //! buffer's power and work), each material's history (length, words), and
-//! the caller's extra words (length, words). Reading checks every length, id and float and ends
-//! with the last word: a corrupt file is a [`CheckpointError`], never a panic.
+//! the caller's extra words (length, words), and last an FNV-1a 64-bit checksum of every byte
+//! before it. Reading checks the checksum first (a flipped byte or a truncated file is caught
+//! there), then every length, id and float, and ends with the last word: a corrupt file is a
+//! [`CheckpointError`], never a panic.
 
 use super::forces::Rates;
 use super::particles::Particles;
@@ -18,8 +20,15 @@ use nalgebra::{Matrix3, SMatrix, SVector};
 /// The first eight bytes of a checkpoint.
 pub const MAGIC: &[u8; 8] = b"RJCKPT01";
 /// The version this build writes and reads (2: the viscosity switch's alphas and the inflow
-/// buffer's power and work).
-pub const VERSION: u64 = 2;
+/// buffer's power and work; 3: the trailing checksum).
+pub const VERSION: u64 = 3;
+
+/// FNV-1a, 64 bits (Fowler, Noll & Vo): a fast hash that any one changed byte changes.
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
 
 /// Why a checkpoint could not be restored.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -27,6 +36,9 @@ pub enum CheckpointError {
     /// The bytes do not start with [`MAGIC`].
     #[error("not a rockjet checkpoint (wrong magic bytes)")]
     Magic,
+    /// The checksum at the end does not match the bytes: the file was truncated or altered.
+    #[error("the checkpoint is damaged (its checksum does not match: truncated or altered)")]
+    Checksum,
     /// The format version is not [`VERSION`].
     #[error("checkpoint format version {found}, this build reads version {VERSION}")]
     Version {
@@ -128,6 +140,13 @@ impl WordWriter {
             self.word(w);
         }
     }
+
+    /// The bytes with their checksum appended.
+    pub fn finish(mut self) -> Vec<u8> {
+        let checksum = fnv1a(&self.bytes);
+        self.word(checksum);
+        self.bytes
+    }
 }
 
 /// Reads words back with length and finiteness checks.
@@ -136,10 +155,21 @@ pub(crate) struct WordReader<'a> {
 }
 
 impl<'a> WordReader<'a> {
-    /// Checks the magic and the version.
+    /// Checks the magic, the checksum and the version.
     pub fn new(bytes: &'a [u8]) -> Result<Self, CheckpointError> {
-        let rest = bytes.strip_prefix(MAGIC).ok_or(CheckpointError::Magic)?;
-        let mut r = Self { bytes: rest };
+        if !bytes.starts_with(MAGIC) {
+            return Err(CheckpointError::Magic);
+        }
+        let (body, checksum) = bytes
+            .split_last_chunk::<8>()
+            .filter(|(body, _)| body.len() > MAGIC.len())
+            .ok_or(CheckpointError::Truncated { section: "header" })?;
+        if fnv1a(body) != u64::from_le_bytes(*checksum) {
+            return Err(CheckpointError::Checksum);
+        }
+        let mut r = Self {
+            bytes: &body[MAGIC.len()..],
+        };
         let version = r.word("header")?;
         if version != VERSION {
             return Err(CheckpointError::Version { found: version });
@@ -251,7 +281,7 @@ impl<const D: usize> Simulation<D> {
             w.block(&words);
         }
         w.block(extra);
-        w.bytes
+        w.finish()
     }
 
     /// Restores a checkpoint of [`Simulation::save_checkpoint`] into a simulation built with the

@@ -251,9 +251,15 @@ fn run_in<const D: usize>(
     };
     if options.resume {
         state = resume(&checkpoint_path, path, &mut run, probe_names.len())?;
+        eprintln!(
+            "resuming from {} at t = {} us, step {}",
+            checkpoint_path.display(),
+            run.sim.time_s() * 1e6,
+            run.sim.steps()
+        );
     }
     let started = Instant::now();
-    let steps_at_start = run.sim.steps();
+    let (steps_at_start, time_at_start_s) = (run.sim.steps(), run.sim.time_s());
     let progress = std::io::stderr().is_terminal();
     let mut record = !options.resume;
     loop {
@@ -343,10 +349,12 @@ fn run_in<const D: usize>(
     let sim = &run.sim;
     let last = state.rows.last().expect("at least the initial row");
     let summary = format!(
-        "scene {}\nparticles {}\nsteps {}\nwall time {:.1} s\nfailed rock particles {}\npit depth {:.2} mm, width {:.2} mm\n",
+        "scene {}\nparticles {}\nsteps {} ({} in this run, from t = {} us)\nwall time {:.1} s\nfailed rock particles {}\npit depth {:.2} mm, width {:.2} mm\n",
         scene.scene().run.name,
         sim.particles.len(),
         sim.steps(),
+        sim.steps() - steps_at_start,
+        time_at_start_s * 1e6,
         started.elapsed().as_secs_f64(),
         last.failed_count,
         last.pit_depth_m * 1e3,

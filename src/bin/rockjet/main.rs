@@ -6,6 +6,15 @@
 //! be computed), 2 for bad usage (unknown case, unreadable or inconsistent input, unwritable
 //! output, out-of-range flags).
 
+/// `println!` that gives back the write's error (a closed pipe: `rockjet ... | head -1`)
+/// instead of panicking; `main` ends quietly on a broken pipe.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*)
+    }};
+}
+
 mod commands;
 mod harness;
 mod io;
@@ -77,10 +86,20 @@ fn main() -> ExitCode {
     };
     match outcome {
         Ok(all_passed) => ExitCode::from(if all_passed { 0 } else { 1 }),
+        Err(error) if closed_pipe(&error) => ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("rockjet: {error:#}");
             let usage = error.chain().any(|cause| cause.is::<UsageError>());
             ExitCode::from(if usage { 2 } else { 1 })
         }
     }
+}
+
+/// The reader of stdout went away (`| head`): not the command's failure.
+fn closed_pipe(error: &anyhow::Error) -> bool {
+    error.chain().any(|cause| {
+        cause
+            .downcast_ref::<std::io::Error>()
+            .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }

@@ -137,7 +137,7 @@ pub fn run(args: EosArgs) -> anyhow::Result<bool> {
     match (temperature, pressure, input, output) {
         (Some(t), Some(p), None, None) => match evaluate(fluid, model, t, p) {
             Ok(answer) => {
-                print_state(fluid, model, t, p, &answer);
+                print_state(fluid, model, t, p, &answer)?;
                 Ok(true)
             }
             Err(error) => {
@@ -153,32 +153,38 @@ pub fn run(args: EosArgs) -> anyhow::Result<bool> {
     }
 }
 
-fn print_state(fluid: &Fluid, model: Model, temperature_k: f64, pressure_pa: f64, a: &Answer) {
+fn print_state(
+    fluid: &Fluid,
+    model: Model,
+    temperature_k: f64,
+    pressure_pa: f64,
+    a: &Answer,
+) -> std::io::Result<()> {
     let s = &a.state;
     let model_name = match model {
         Model::SpanWagner => "span-wagner (reference Helmholtz equation)",
         Model::PengRobinson => "peng-robinson",
     };
-    println!("fluid       {}", fluid.model.name);
-    println!("model       {model_name}");
-    println!("T           {temperature_k} K");
-    println!("p           {pressure_pa} Pa");
-    println!("phase       {}", s.phase.name());
-    println!("rho         {} kg/m^3", a.density_kg_m3);
+    say!("fluid       {}", fluid.model.name)?;
+    say!("model       {model_name}")?;
+    say!("T           {temperature_k} K")?;
+    say!("p           {pressure_pa} Pa")?;
+    say!("phase       {}", s.phase.name())?;
+    say!("rho         {} kg/m^3", a.density_kg_m3)?;
     if a.density_only {
-        println!("(Peng-Robinson gives the density only)");
-        return;
+        return say!("(Peng-Robinson gives the density only)");
     }
-    println!("c           {} m/s", s.sound_speed_m_s);
-    println!("h           {} J/kg", s.enthalpy_j_kg);
-    println!("s           {} J/(kg K)", s.entropy_j_kgk);
-    println!("e           {} J/kg", s.energy_j_kg);
-    println!("cp          {} J/(kg K)", s.cp_j_kgk);
-    println!("cv          {} J/(kg K)", s.cv_j_kgk);
-    println!("gruneisen   {}", s.gruneisen);
+    say!("c           {} m/s", s.sound_speed_m_s)?;
+    say!("h           {} J/kg", s.enthalpy_j_kg)?;
+    say!("s           {} J/(kg K)", s.entropy_j_kgk)?;
+    say!("e           {} J/kg", s.energy_j_kg)?;
+    say!("cp          {} J/(kg K)", s.cp_j_kgk)?;
+    say!("cv          {} J/(kg K)", s.cv_j_kgk)?;
+    say!("gruneisen   {}", s.gruneisen)?;
     if let Some(mu) = a.mu_pa_s {
-        println!("mu          {mu} Pa s");
+        say!("mu          {mu} Pa s")?;
     }
+    Ok(())
 }
 
 fn batch(fluid: &Fluid, model: Model, input: &Path, output: &Path) -> anyhow::Result<bool> {

@@ -116,7 +116,7 @@ pub fn run(args: MaterialPointArgs) -> anyhow::Result<bool> {
     };
     write_csv(&output, &rows)
         .map_err(|e| UsageError(format!("cannot write --output {}: {e}", output.display())))?;
-    println!("wrote {} rows to {}", rows.len(), output.display());
+    say!("wrote {} rows to {}", rows.len(), output.display())?;
     Ok(true)
 }
 

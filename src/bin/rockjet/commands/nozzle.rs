@@ -214,7 +214,7 @@ pub fn run(args: NozzleArgs) -> anyhow::Result<bool> {
     let kind: FluidKind = args.fluid.kind();
     let mut all_ok = true;
     if args.format == FormatArg::Csv {
-        println!("{HEADER}");
+        say!("{HEADER}")?;
     }
     for (k, &t) in temperatures.iter().enumerate() {
         let problem = nozzle(&args, t)?;
@@ -227,10 +227,10 @@ pub fn run(args: NozzleArgs) -> anyhow::Result<bool> {
                     }
                 }
                 match args.format {
-                    FormatArg::Csv => println!("{}", csv_line(t, &flow)),
+                    FormatArg::Csv => say!("{}", csv_line(t, &flow))?,
                     FormatArg::Text => {
                         let e = &flow.exit;
-                        println!(
+                        say!(
                             "{} from {:.3} MPa, {t:.2} K to {:.3} MPa: u = {:.2} m/s, rho = {:.2} kg/m^3, T = {:.2} K, p_exit = {:.4} MPa, Mach {:.4}, mass flow {:.4} kg/s{}",
                             kind.name(),
                             args.inlet_pressure / 1e6,
@@ -242,14 +242,14 @@ pub fn run(args: NozzleArgs) -> anyhow::Result<bool> {
                             e.mach,
                             flow.mass_flow_kg_s,
                             if flow.choked { ", choked" } else { "" }
-                        );
+                        )?;
                         if flow.choked {
                             match problem.free_expansion(&kind, &flow) {
-                                Ok(s) => println!(
+                                Ok(s) => say!(
                                     "  beyond the exit, isentropic to {:.3} MPa: T = {:.2} K, rho = {:.2} kg/m^3",
                                     args.outlet_pressure / 1e6, s.temperature_k, s.density_kg_m3
-                                ),
-                                Err(e) => println!("  beyond the exit, the isentropic expansion to the outlet pressure leaves the model: {e}"),
+                                )?,
+                                Err(e) => say!("  beyond the exit, the isentropic expansion to the outlet pressure leaves the model: {e}")?,
                             }
                         }
                     }

@@ -362,7 +362,7 @@ fn run_in<const D: usize>(
     );
     write_atomic(&out.join("summary.txt"), summary.as_bytes())?;
     damage_map(sim, &out.join("damage.png"), dx)?;
-    print!("{summary}");
+    say!("{}", summary.trim_end())?;
     Ok(true)
 }
 

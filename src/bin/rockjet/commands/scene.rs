@@ -25,37 +25,41 @@ pub(super) fn refused(path: &Path, e: SceneError) -> anyhow::Error {
 pub fn check(path: &Path) -> anyhow::Result<bool> {
     let scene = load(path)?;
     let s = scene.resolve().map_err(|e| refused(path, e))?.summary();
-    println!("scene {} ({})", scene.run.name, scene.run.dimension.name());
-    println!(
+    say!("scene {} ({})", scene.run.name, scene.run.dimension.name())?;
+    say!(
         "  particles: {} rock + {} jet = {}",
         s.rock_particles,
         s.jet_particles,
         s.rock_particles + s.jet_particles
-    );
-    println!(
+    )?;
+    say!(
         "  memory: about {:.1} MiB",
         s.memory_bytes / (1u64 << 20) as f64
-    );
-    println!(
+    )?;
+    say!(
         "  jet from the nozzle: {:.1} m/s{}, SPH density {:.1} kg/m^3 ({})",
         s.jet_velocity_m_s,
         if s.jet_choked { " (choked)" } else { "" },
         s.jet_density_kg_m3,
         scene.jet.eos.name()
-    );
+    )?;
     if let Some(fit) = &s.jet_fit {
-        println!(
+        say!(
             "  fitted Grüneisen set: C = {:.1} m/s, S1 = {:.4}, gamma0 = {:.4}",
-            fit.c_m_s, fit.s1, fit.gamma0
-        );
+            fit.c_m_s,
+            fit.s1,
+            fit.gamma0
+        )?;
     }
-    println!(
+    say!(
         "  time step about {:.3e} s, {:.0} steps to {} us",
-        s.time_step_s, s.steps, scene.run.end_time_us
-    );
-    println!(
+        s.time_step_s,
+        s.steps,
+        scene.run.end_time_us
+    )?;
+    say!(
         "  wall time about {:.0} s on 2 cores",
         s.wall_time_estimate_s
-    );
+    )?;
     Ok(true)
 }

@@ -56,7 +56,7 @@ pub fn run(args: VerifyArgs) -> anyhow::Result<bool> {
     let names: Vec<&str> = all.iter().map(|c| c.name()).collect();
     if list {
         for case in &all {
-            println!("{:<24} {}", case.name(), case.summary());
+            say!("{:<24} {}", case.name(), case.summary())?;
         }
         return Ok(true);
     }
@@ -104,41 +104,44 @@ pub fn run(args: VerifyArgs) -> anyhow::Result<bool> {
             );
         }
         let outcome = run_case(case.as_ref(), &table, out, mode);
-        print_outcome(&outcome);
+        print_outcome(&outcome)?;
         outcomes.push(outcome);
         // Rewritten after every case, so a crash later keeps what finished.
         write_summary(out, &outcomes, mode_label)?;
     }
     let passed = outcomes.iter().filter(|o| o.passed()).count();
-    println!(
+    say!(
         "{passed} of {} cases pass ({mode_label}, {:.1} s); reports in {}",
         outcomes.len(),
         started.elapsed().as_secs_f64(),
         out.display()
-    );
+    )?;
     Ok(passed == outcomes.len())
 }
 
-fn print_outcome(outcome: &CaseOutcome) {
+fn print_outcome(outcome: &CaseOutcome) -> std::io::Result<()> {
     let verdict = if outcome.passed() { "PASS" } else { "FAIL" };
-    println!(
+    say!(
         "{verdict} {} ({:.2} s)",
         outcome.case,
         outcome.wall_time.as_secs_f64()
-    );
+    )?;
     if let Some(failure) = &outcome.failure {
-        println!("     stopped: {failure}");
+        say!("     stopped: {failure}")?;
     }
     for row in outcome.rows.iter().filter(|r| !r.pass) {
         let gate = row
             .tolerance
             .map(|t| format!("{} {t:e}", row.comparison))
             .unwrap_or_else(|| "no gate".into());
-        println!(
+        say!(
             "     {} = {:e} ({gate}): {}",
-            row.metric, row.value, row.note
-        );
+            row.metric,
+            row.value,
+            row.note
+        )?;
     }
+    Ok(())
 }
 
 /// Creates `out` and proves it writable before any case runs.

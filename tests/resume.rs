@@ -217,3 +217,34 @@ fn an_axisymmetric_run_stopped_early_resumes_bitwise() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn a_run_that_cannot_write_stops_naming_the_file_and_resumes_from_its_last_checkpoint() {
+    // A folder where the snapshot at 12 us belongs: its write fails mid-run (as on a full disk),
+    // after the checkpoint at 8 us.
+    let dir = scene_dir("unwritable", &scene(20.0, 4.0));
+    let path = dir.join("scene.toml");
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    run_into(&path, &a);
+    let blocked = b.join("snapshot_0003.vtu");
+    std::fs::create_dir_all(&blocked).unwrap();
+    let out = rockjet(&["run", path.to_str().unwrap(), "--out", b.to_str().unwrap()]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{said}");
+    assert!(said.contains("snapshot_0003.vtu"), "{said}");
+    assert!(!said.contains("panicked"), "{said}");
+    std::fs::remove_dir(&blocked).unwrap();
+    let out = rockjet(&[
+        "run",
+        path.to_str().unwrap(),
+        "--resume",
+        b.to_str().unwrap(),
+    ]);
+    succeeds(&out);
+    let resumed_at_us = number_after(&String::from_utf8_lossy(&out.stderr), "at t = ");
+    assert!(
+        (resumed_at_us - 8.0).abs() < 1e-9,
+        "resumed at {resumed_at_us} us"
+    );
+    assert_same_outputs(&a, &b, "snapshot_0005.vtu");
+}

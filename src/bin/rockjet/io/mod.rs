@@ -8,6 +8,7 @@ pub mod plot;
 pub mod vtu;
 
 use serde::Serialize;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Why an output file could not be written.
@@ -46,13 +47,30 @@ pub fn commit(temporary: &Path, path: &Path) -> Result<(), OutputError> {
     })
 }
 
-/// Writes `bytes` to `path` atomically.
+/// Writes `bytes` to `path` atomically: on a failed write (a full disk) the old file stays
+/// as it was and the temporary is removed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    write_atomic_via(path, bytes, |p: &Path| std::fs::File::create(p))
+}
+
+/// [`write_atomic`] through the file that `create` opens at the temporary path.
+fn write_atomic_via<W: Write>(
+    path: &Path,
+    bytes: &[u8],
+    create: impl FnOnce(&Path) -> std::io::Result<W>,
+) -> Result<(), OutputError> {
     let temporary = temporary_path(path);
-    std::fs::write(&temporary, bytes).map_err(|source| OutputError::Io {
-        path: temporary.clone(),
-        source,
-    })?;
+    let written = create(&temporary).and_then(|mut file| {
+        file.write_all(bytes)?;
+        file.flush()
+    });
+    if let Err(source) = written {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(OutputError::Io {
+            path: path.into(),
+            source,
+        });
+    }
     commit(&temporary, path)
 }
 
@@ -70,4 +88,60 @@ pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<(), OutputErro
         .into_inner()
         .map_err(|e| csv_error(csv::Error::from(e.into_error())))?;
     write_atomic(path, &bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A file that takes `room` bytes and then reports a full disk.
+    struct FullAfter {
+        file: std::fs::File,
+        room: usize,
+    }
+
+    impl Write for FullAfter {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if self.room == 0 {
+                return Err(std::io::ErrorKind::StorageFull.into());
+            }
+            let n = buf.len().min(self.room);
+            self.room -= n;
+            self.file.write(&buf[..n])
+        }
+
+        fn flush(&mut self) -> std::io::Result<()> {
+            self.file.flush()
+        }
+    }
+
+    #[test]
+    fn a_full_disk_mid_write_is_an_error_naming_the_file_and_keeps_the_old_one() {
+        let dir = std::env::temp_dir().join(format!("rockjet-io-full-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("checkpoint.bin");
+        write_atomic(&path, b"the last good checkpoint").unwrap();
+        let new = vec![7u8; 4096];
+        for room in [0, 1, 8, 4095] {
+            let full = |p: &Path| std::fs::File::create(p).map(|file| FullAfter { file, room });
+            match write_atomic_via(&path, &new, full) {
+                Err(OutputError::Io {
+                    path: named,
+                    source,
+                }) => {
+                    assert_eq!(named, path);
+                    assert_eq!(source.kind(), std::io::ErrorKind::StorageFull);
+                }
+                other => panic!("room {room}: {other:?}"),
+            }
+            assert_eq!(std::fs::read(&path).unwrap(), b"the last good checkpoint");
+            assert!(!temporary_path(&path).exists(), "the partial file is left");
+        }
+        write_atomic_via(&path, &new, |p: &Path| {
+            std::fs::File::create(p).map(|file| FullAfter { file, room: 4096 })
+        })
+        .unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), new);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

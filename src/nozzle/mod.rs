@@ -217,7 +217,7 @@ fn check_input(nozzle: &Nozzle) -> Result<(), NozzleError> {
         return Err(NozzleError::Input {
             name: "outlet_pressure_pa",
             value: nozzle.outlet_pressure_pa,
-            reason: "must be below the inlet pressure",
+            reason: "must be below inlet_pressure_pa",
         });
     }
     if let Inlet::Mach(m) = nozzle.inlet {

@@ -25,6 +25,8 @@
 
 mod build;
 mod estimate;
+#[cfg(test)]
+mod fuzz_tests;
 pub mod jet;
 mod probes;
 mod resolved;
@@ -59,6 +61,16 @@ pub enum SceneError {
         /// What the value must satisfy.
         reason: &'static str,
     },
+    /// A `[numerics]` key is out of its range ([`crate::sph::settings::SphSettings::check`]).
+    #[error("numerics.{setting} = {value}: {reason}")]
+    Numerics {
+        /// The key in `[numerics]`.
+        setting: &'static str,
+        /// The value given.
+        value: f64,
+        /// The range it must lie in.
+        reason: &'static str,
+    },
     /// A key's value names something not available yet.
     #[error("{key} = \"{value}\" is not available yet: {reason}")]
     Unsupported {
@@ -73,8 +85,17 @@ pub enum SceneError {
     #[error("the nozzle model cannot give the jet: {0}")]
     Nozzle(String),
     /// The estimated peak memory exceeds `run.memory_limit_gib`.
-    #[error("the scene needs about {needed_gib:.1} GiB, more than the {limit_gib:.1} GiB allowed")]
+    #[error(
+        "the scene needs about {needed_gib:.1} GiB ({rock_particles} rock particles from \
+         run.spacing_mm, rock.width_mm and rock.depth_mm; {jet_particles} jet particles from \
+         jet.radius_mm, jet.inlet_height_mm, jet.standoff_mm, jet.duration_us and \
+         run.end_time_us), more than run.memory_limit_gib = {limit_gib:.1} GiB allows"
+    )]
     TooBig {
+        /// Rock particles of the scene.
+        rock_particles: usize,
+        /// Jet particles over the whole run.
+        jet_particles: usize,
         /// Estimated peak memory [GiB].
         needed_gib: f64,
         /// The scene's memory limit [GiB].

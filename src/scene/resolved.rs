@@ -78,11 +78,19 @@ impl ResolvedScene {
     /// models of a checked scene.
     pub fn new(scene: Scene) -> Result<Self, SceneError> {
         let flow = nozzle_flow(&scene)?;
+        Self::with_flow(scene, flow)
+    }
+
+    /// [`ResolvedScene::new`] with the scene's nozzle flow already solved (the flow is a pure
+    /// function of the jet's keys: the fuzz corpus reuses it across cases).
+    pub(super) fn with_flow(scene: Scene, flow: NozzleFlow) -> Result<Self, SceneError> {
         let particle_counts = count_particles(&scene, flow.exit.u_m_s);
         let memory = (particle_counts.0 as f64 + particle_counts.1 as f64) * BYTES_PER_PARTICLE;
         let limit = scene.run.memory_limit_gib * (1u64 << 30) as f64;
         if memory > limit {
             return Err(SceneError::TooBig {
+                rock_particles: particle_counts.0,
+                jet_particles: particle_counts.1,
                 needed_gib: memory / (1u64 << 30) as f64,
                 limit_gib: scene.run.memory_limit_gib,
             });
@@ -134,7 +142,7 @@ impl ResolvedScene {
 
 /// The nozzle's exit state for the jet: the conservative formulation from stagnation at the
 /// scene's inlet pressure and temperature, with the seed's friction factor.
-fn nozzle_flow(scene: &Scene) -> Result<NozzleFlow, SceneError> {
+pub(super) fn nozzle_flow(scene: &Scene) -> Result<NozzleFlow, SceneError> {
     let jet = &scene.jet;
     let nozzle = Nozzle {
         inlet_pressure_pa: jet.inlet_pressure_mpa * 1e6,
@@ -149,7 +157,18 @@ fn nozzle_flow(scene: &Scene) -> Result<NozzleFlow, SceneError> {
         inlet: Inlet::Stagnation,
         formulation: Formulation::Conservative,
     };
-    nozzle
-        .solve(&jet.fluid)
-        .map_err(|e| SceneError::Nozzle(e.to_string()))
+    nozzle.solve(&jet.fluid).map_err(|e| {
+        SceneError::Nozzle(format!(
+            "from jet.fluid = {:?}, inlet_pressure_mpa = {}, inlet_temperature_k = {}, \
+                 outlet_pressure_mpa = {}, radius_mm = {}, nozzle_length_mm = {}, \
+                 nozzle_roughness_um = {}: {e}",
+            jet.fluid,
+            jet.inlet_pressure_mpa,
+            jet.inlet_temperature_k,
+            jet.outlet_pressure_mpa,
+            jet.radius_mm,
+            jet.nozzle_length_mm,
+            jet.nozzle_roughness_um
+        ))
+    })
 }

@@ -8,6 +8,7 @@ use crate::eos::FluidKind;
 use crate::material::hjc::HjcParameters;
 use crate::sph::geometry::Geometry;
 use crate::sph::settings::SphSettings;
+use crate::sph::SphError;
 use serde::Deserialize;
 
 /// The jet fluid's equation of state in the SPH run.
@@ -274,18 +275,6 @@ fn positive(key: &'static str, value: f64) -> Result<f64, SceneError> {
     }
 }
 
-fn not_negative(key: &'static str, value: f64) -> Result<f64, SceneError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(SceneError::Invalid {
-            key,
-            value,
-            reason: "must be finite and not negative",
-        })
-    }
-}
-
 impl Scene {
     /// Parses and checks a scene; TOML errors name the key and line.
     pub fn from_toml(text: &str) -> Result<Self, SceneError> {
@@ -309,6 +298,13 @@ impl Scene {
         positive("jet.inlet_temperature_k", self.jet.inlet_temperature_k)?;
         positive("jet.outlet_pressure_mpa", self.jet.outlet_pressure_mpa)?;
         positive("jet.nozzle_length_mm", self.jet.nozzle_length_mm)?;
+        if self.jet.outlet_pressure_mpa >= self.jet.inlet_pressure_mpa {
+            return Err(SceneError::Invalid {
+                key: "jet.outlet_pressure_mpa",
+                value: self.jet.outlet_pressure_mpa,
+                reason: "must be below jet.inlet_pressure_mpa",
+            });
+        }
         self.check_numerics()?;
         if !(self.jet.tension_limit_mpa.is_finite() && self.jet.tension_limit_mpa >= 0.0) {
             return Err(SceneError::Invalid {
@@ -322,7 +318,7 @@ impl Scene {
                 return Err(SceneError::Invalid {
                     key: "probe",
                     value: probe.radius_mm,
-                    reason: "a probe must lie inside the rock (radius_mm within half the width, depth_mm within the depth)",
+                    reason: "a probe must lie inside the rock (radius_mm within half of rock.width_mm, depth_mm within rock.depth_mm)",
                 });
             }
         }
@@ -342,14 +338,15 @@ impl Scene {
             return Err(SceneError::Invalid {
                 key: "jet.inlet_height_mm",
                 value: self.jet.inlet_height_mm,
-                reason: "must be at least the standoff plus the inlet's buffer (4 spacings)",
+                reason:
+                    "must be at least jet.standoff_mm plus the inlet's buffer (4 run.spacing_mm)",
             });
         }
         if self.run.spacing_mm > self.jet.radius_mm {
             return Err(SceneError::Invalid {
                 key: "run.spacing_mm",
                 value: self.run.spacing_mm,
-                reason: "must be below the jet radius (the jet needs particles across it)",
+                reason: "must be below jet.radius_mm (the jet needs particles across it)",
             });
         }
         Ok(())
@@ -361,28 +358,18 @@ impl Scene {
     }
 
     fn check_numerics(&self) -> Result<(), SceneError> {
-        let n = &self.numerics;
-        positive("numerics.smoothing_factor", n.smoothing_factor)?;
-        positive("numerics.cfl", n.cfl)?;
-        positive("numerics.force_cfl", n.force_cfl)?;
-        positive("numerics.dt_floor_s", n.dt_floor_s)?;
-        not_negative("numerics.viscosity_alpha", n.viscosity_alpha)?;
-        not_negative("numerics.viscosity_beta", n.viscosity_beta)?;
-        not_negative("numerics.xsph_epsilon", n.xsph_epsilon)?;
-        not_negative("numerics.density_diffusion", n.density_diffusion)?;
-        positive("numerics.viscosity_decay", n.viscosity_decay)?;
-        if !(0.0..=n.viscosity_alpha).contains(&n.viscosity_alpha_min) {
-            return Err(SceneError::Invalid {
-                key: "numerics.viscosity_alpha_min",
-                value: n.viscosity_alpha_min,
-                reason: "must lie between 0 and numerics.viscosity_alpha",
-            });
-        }
-        not_negative(
-            "numerics.artificial_stress_epsilon",
-            n.artificial_stress_epsilon,
-        )?;
-        Ok(())
+        self.numerics.check().map_err(|e| match e {
+            SphError::InvalidSetting {
+                name,
+                value,
+                reason,
+            } => SceneError::Numerics {
+                setting: name,
+                value,
+                reason,
+            },
+            other => SceneError::Build(other.to_string()),
+        })
     }
 
     /// The scene resolved into SI units with its nozzle flow and jet fluid ([`ResolvedScene`]).

@@ -75,12 +75,14 @@ pub enum SphError {
         source: EosError,
     },
     /// A numerical setting is out of its range.
-    #[error("setting {name} = {value} is out of range")]
+    #[error("setting {name} = {value}: {reason}")]
     InvalidSetting {
         /// The setting's name in [`settings::SphSettings`].
         name: &'static str,
         /// Its value.
         value: f64,
+        /// The range it must lie in.
+        reason: &'static str,
     },
     /// The axisymmetric geometry was asked of a simulation that is not 2-D.
     #[error("an axisymmetric simulation is 2-D (r, z), not {dimension}-D")]

@@ -96,22 +96,88 @@ impl Default for SphSettings {
 }
 
 impl SphSettings {
-    /// Checks the values a simulation cannot run with: a switch floor outside [0, alpha], a decay
-    /// constant that is not positive, a negative diffusion coefficient.
+    /// Checks the values a simulation cannot run with, each against its range and the reason
+    /// for it.
     pub fn check(&self) -> Result<(), SphError> {
-        let bad = |name: &'static str, value: f64| Err(SphError::InvalidSetting { name, value });
-        if !(self.viscosity_alpha.is_finite() && self.viscosity_alpha >= 0.0) {
-            return bad("viscosity_alpha", self.viscosity_alpha);
-        }
-        if !(0.0..=self.viscosity_alpha).contains(&self.viscosity_alpha_min) {
-            return bad("viscosity_alpha_min", self.viscosity_alpha_min);
-        }
-        if !(self.viscosity_decay.is_finite() && self.viscosity_decay > 0.0) {
-            return bad("viscosity_decay", self.viscosity_decay);
-        }
-        if !(self.density_diffusion.is_finite() && self.density_diffusion >= 0.0) {
-            return bad("density_diffusion", self.density_diffusion);
-        }
+        let within =
+            |name: &'static str, value: f64, range: std::ops::RangeInclusive<f64>, reason| {
+                if range.contains(&value) {
+                    Ok(())
+                } else {
+                    Err(SphError::InvalidSetting {
+                        name,
+                        value,
+                        reason,
+                    })
+                }
+            };
+        let positive = |name, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(SphError::InvalidSetting {
+                    name,
+                    value,
+                    reason: "must be finite and positive",
+                })
+            }
+        };
+        let not_negative = |name, value: f64| {
+            within(
+                name,
+                value,
+                0.0..=f64::MAX,
+                "must be finite and not negative",
+            )
+        };
+        // Neighbours grow as (h/dx)^D: beyond 3 the pair loop's cost and memory explode without
+        // a gain in accuracy (the usual range is 1.2-2).
+        within(
+            "smoothing_factor",
+            self.smoothing_factor,
+            0.5..=3.0,
+            "must lie in [0.5, 3] (h in spacings)",
+        )?;
+        // The explicit integrator's signal and force limits: beyond 1 a wave crosses a particle
+        // in one step.
+        within(
+            "cfl",
+            self.cfl,
+            f64::MIN_POSITIVE..=1.0,
+            "must lie in (0, 1]",
+        )?;
+        within(
+            "force_cfl",
+            self.force_cfl,
+            f64::MIN_POSITIVE..=1.0,
+            "must lie in (0, 1]",
+        )?;
+        positive("dt_floor_s", self.dt_floor_s)?;
+        not_negative("viscosity_alpha", self.viscosity_alpha)?;
+        not_negative("viscosity_beta", self.viscosity_beta)?;
+        within(
+            "viscosity_alpha_min",
+            self.viscosity_alpha_min,
+            0.0..=self.viscosity_alpha,
+            "must lie between 0 and viscosity_alpha",
+        )?;
+        positive("viscosity_decay", self.viscosity_decay)?;
+        // Monaghan's XSPH average moves a particle with at most its neighbours' mean velocity.
+        within(
+            "xsph_epsilon",
+            self.xsph_epsilon,
+            0.0..=1.0,
+            "must lie in [0, 1]",
+        )?;
+        not_negative("artificial_stress_epsilon", self.artificial_stress_epsilon)?;
+        // The diffusion delta h c is explicit: stable while delta * cfl stays below about 0.5
+        // (the usual value is 0.1, Molteni & Colagrossi 2009).
+        within(
+            "density_diffusion",
+            self.density_diffusion,
+            0.0..=1.0,
+            "must lie in [0, 1]",
+        )?;
         Ok(())
     }
 }

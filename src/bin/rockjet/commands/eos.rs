@@ -93,6 +93,8 @@ fn evaluate(
 }
 
 #[derive(clap::Args)]
+// A negative number (`--strain-max -0.05`, `--temperature -5`) is a value, not a flag.
+#[command(allow_negative_numbers = true)]
 pub struct EosArgs {
     #[arg(long, value_enum)]
     fluid: FluidArg,

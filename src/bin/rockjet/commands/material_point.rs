@@ -14,6 +14,8 @@ use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
+// A negative number (`--strain-max -0.05`, `--temperature -5`) is a value, not a flag.
+#[command(allow_negative_numbers = true)]
 pub struct MaterialPointArgs {
     /// Material model; its default parameters are the seed's HJC concrete, the Taylor bar
     /// copper (bilinear) and Johnson & Cook's (1983) OFHC copper.
@@ -29,7 +31,7 @@ pub struct MaterialPointArgs {
     path: PathKind,
     /// Largest driving strain, compression positive (mu on the hydrostatic path, the axial
     /// logarithmic strain otherwise); negative runs the path in tension.
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X")]
     strain_max: f64,
     /// Steps from zero to the largest strain.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
@@ -38,15 +40,10 @@ pub struct MaterialPointArgs {
     #[arg(long)]
     unload: bool,
     /// Rate of the driving strain [1/s].
-    #[arg(
-        long,
-        value_name = "R",
-        default_value_t = 1.0,
-        allow_negative_numbers = true
-    )]
+    #[arg(long, value_name = "R", default_value_t = 1.0)]
     strain_rate: f64,
     /// Lateral stress of the triaxial path [Pa] (default 0: uniaxial stress).
-    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    #[arg(long, value_name = "PA")]
     confining_pressure: Option<f64>,
     /// CSV file to write (atomically).
     #[arg(long, value_name = "FILE")]

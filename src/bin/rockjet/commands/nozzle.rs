@@ -46,38 +46,35 @@ pub enum FormatArg {
 
 /// The flags of `rockjet nozzle`.
 #[derive(Debug, clap::Args)]
+// A negative number (`--strain-max -0.05`, `--temperature -5`) is a value, not a flag.
+#[command(allow_negative_numbers = true)]
 pub struct NozzleArgs {
     #[arg(long, value_enum)]
     fluid: FluidArg,
     /// Inlet pressure [Pa].
-    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    #[arg(long, value_name = "PA")]
     inlet_pressure: f64,
     /// Inlet temperature [K] (ignored with --sweep-temperature).
-    #[arg(
-        long,
-        value_name = "K",
-        required_unless_present = "sweep_temperature",
-        allow_negative_numbers = true
-    )]
+    #[arg(long, value_name = "K", required_unless_present = "sweep_temperature")]
     inlet_temperature: Option<f64>,
     /// Outlet (ambient) pressure [Pa], below the inlet pressure.
-    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    #[arg(long, value_name = "PA")]
     outlet_pressure: f64,
     /// Bore diameter [m] (default 8 mm: the seed's 4 mm jet radius).
-    #[arg(long, value_name = "M", default_value_t = Bore::default().diameter_m, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", default_value_t = Bore::default().diameter_m)]
     diameter: f64,
     /// Bore length [m] (the seed gives none; default 50 mm, L/d = 6.25).
-    #[arg(long, value_name = "M", default_value_t = Bore::default().length_m, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", default_value_t = Bore::default().length_m)]
     length: f64,
     /// Wall roughness [m] (the seed gives none; default 1.5 um, drawn steel tube).
-    #[arg(long, value_name = "M", default_value_t = Bore::default().roughness_m, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", default_value_t = Bore::default().roughness_m)]
     roughness: f64,
     #[arg(long, value_enum, default_value = "seed")]
     friction: FrictionArg,
     #[arg(long, value_enum, default_value = "stagnation")]
     inlet: InletArg,
     /// Entry Mach number for --inlet mach.
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M")]
     inlet_mach: Option<f64>,
     #[arg(long, value_enum, default_value = "conservative")]
     formulation: FormulationArg,
@@ -91,18 +88,33 @@ pub struct NozzleArgs {
     sweep_temperature: Option<String>,
 }
 
+/// The library's input names and the flags they come from.
+const FLAGS: [(&str, &str); 7] = [
+    ("inlet_pressure_pa", "--inlet-pressure"),
+    ("inlet_temperature_k", "--inlet-temperature"),
+    ("outlet_pressure_pa", "--outlet-pressure"),
+    ("diameter_m", "--diameter"),
+    ("length_m", "--length"),
+    ("roughness_m", "--roughness"),
+    ("inlet_mach", "--inlet-mach"),
+];
+
 /// The flag a library input name belongs to.
 fn flag_of(name: &str) -> &'static str {
-    match name {
-        "inlet_pressure_pa" => "--inlet-pressure",
-        "inlet_temperature_k" => "--inlet-temperature",
-        "outlet_pressure_pa" => "--outlet-pressure",
-        "diameter_m" => "--diameter",
-        "length_m" => "--length",
-        "roughness_m" => "--roughness",
-        "inlet_mach" => "--inlet-mach",
-        _ => "an input",
-    }
+    FLAGS
+        .iter()
+        .find(|(input, _)| *input == name)
+        .map_or("an input", |(_, flag)| flag)
+}
+
+/// A library message with its input names written as the flags (a reason can name a second
+/// input: "must be below inlet_pressure_pa").
+fn in_flags(message: &str) -> String {
+    FLAGS
+        .iter()
+        .fold(message.to_string(), |text, (input, flag)| {
+            text.replace(input, flag)
+        })
 }
 
 fn temperatures(args: &NozzleArgs) -> Result<Vec<f64>, UsageError> {
@@ -260,7 +272,12 @@ pub fn run(args: NozzleArgs) -> anyhow::Result<bool> {
                 value,
                 reason,
             }) => {
-                return Err(UsageError(format!("{} = {value}: {reason}", flag_of(name))).into());
+                return Err(UsageError(format!(
+                    "{} = {value}: {}",
+                    flag_of(name),
+                    in_flags(reason)
+                ))
+                .into());
             }
             Err(error) => {
                 all_ok = false;

@@ -29,6 +29,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(clap::Args)]
+// A negative number (`--strain-max -0.05`, `--temperature -5`) is a value, not a flag.
+#[command(allow_negative_numbers = true)]
 pub struct RunArgs {
     scene: PathBuf,
     #[arg(long, value_name = "DIR", default_value = "run")]

@@ -20,6 +20,8 @@ const TOLERANCES: &str = include_str!(concat!(
 ));
 
 #[derive(clap::Args)]
+// A negative number (`--strain-max -0.05`, `--temperature -5`) is a value, not a flag.
+#[command(allow_negative_numbers = true)]
 pub struct VerifyArgs {
     /// Run the quick variant of each case (coarser, gated by the quick tolerances).
     #[arg(long)]

@@ -7,12 +7,14 @@
 //! Exact references (all for the case's own EOS):
 //! - wall force: the steady control-volume balance of a jet turned parallel to the wall gives
 //!   F = rho u^2 pi R^2 (the momentum flux that enters through the inlet; the wall jet leaves
-//!   radially with no axial momentum). Measured as the integral of the gauge pressure over the
-//!   wall, sum p_i V_i / (2 dx) over the fluid within two spacings of it (V = m / rho, the ring's
-//!   volume), averaged over the steady window;
+//!   radially with no axial momentum). Measured as the integral of the wall pressure p(r)
+//!   (the fluid's Shepard interpolation at the wall, in rings of width dx out to the outflow)
+//!   over the wall, averaged over the steady window;
 //! - stagnation pressure: the isentropic stagnation state of the jet (h0 = h + u^2 / 2 along its
-//!   isentrope, `rockjet::riemann::stagnation_pressure_pa`), against the mean pressure within
-//!   R / 8 of the stagnation point (or of the one particle nearest it), averaged over the window;
+//!   isentrope, `rockjet::riemann::stagnation_pressure_pa`), against the axis value p0 of a
+//!   least-squares fit p = p0 - k r^2 to the window's mean wall pressure over the rings within
+//!   R / 2 of the axis (the pressure is smooth and even in r there). The innermost ring's own
+//!   mean is written beside it (`innermost_ring_error`, not gated): one ring is noise-bound;
 //! - first centre pressure: the water hammer of the exact Riemann problem (the jet against its
 //!   mirror image), measured as `water-column` measures it: within R / 4 of the axis, between two
 //!   spacings above the wall and half the shock's distance from it, over 0.4-0.8 of the time
@@ -192,6 +194,7 @@ struct ConvergenceRow {
     wall_s: f64,
     force_error: f64,
     stagnation_error: f64,
+    innermost_ring_error: f64,
     hammer_error: f64,
     energy_error_max: f64,
     /// Why the run stopped early (empty when it reached the window's end).
@@ -280,6 +283,29 @@ fn wall_pressures_pa(sim: &Simulation<2>, fluid: &[usize], surface_m: f64, dx: f
             }
         })
         .collect()
+}
+
+/// The axis value p0 of the least-squares fit p = p0 - k r^2 to the wall pressure of the rings
+/// r = (k + 1/2) dx within R / 2 of the axis [Pa]; NaN with fewer than two rings there.
+fn stagnation_fit_pa(profile_pa: &[f64], dx: f64) -> f64 {
+    let points: Vec<(f64, f64)> = profile_pa
+        .iter()
+        .enumerate()
+        .map(|(k, &p)| (((k as f64 + 0.5) * dx).powi(2), p))
+        .filter(|(r2, p)| *r2 < (0.5 * RADIUS_M).powi(2) && p.is_finite())
+        .collect();
+    if points.len() < 2 {
+        return f64::NAN;
+    }
+    let n = points.len() as f64;
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (sxx, sxy) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x * x, b + x * y));
+    let slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    (sy - slope * sx) / n
 }
 
 fn run(
@@ -447,6 +473,7 @@ fn run(
             f64::NAN
         }
     };
+    let mean_profile_pa: Vec<f64> = profile_sum.iter().map(|(sum, n)| sum / n).collect();
     let profile = profile_sum
         .iter()
         .enumerate()
@@ -473,7 +500,11 @@ fn run(
             steps: sim.steps(),
             wall_s: started.elapsed().as_secs_f64(),
             force_error: relative(mean(&forces), exact.force_n),
-            stagnation_error: relative(mean(&axis_pressures), exact.stagnation_pa),
+            stagnation_error: relative(
+                stagnation_fit_pa(&mean_profile_pa, dx),
+                exact.stagnation_pa,
+            ),
+            innermost_ring_error: relative(mean(&axis_pressures), exact.stagnation_pa),
             hammer_error: relative(mean(&hammers), exact.hammer_pa),
             energy_error_max,
             failure,
@@ -609,5 +640,28 @@ impl Case for ImpingingJet {
             .write(&ctx.dir.join(format!("history_{}.png", jet.name)))?;
         }
         Ok(metrics)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_stagnation_fit_recovers_an_even_quadratic_profile_and_ignores_the_rings_beyond_r_over_2()
+    {
+        let dx = RADIUS_M / 8.0;
+        let profile: Vec<f64> = (0..24)
+            .map(|k| {
+                let r = (k as f64 + 0.5) * dx;
+                if r < 0.5 * RADIUS_M {
+                    5e6 - 2e11 * r * r
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        assert!((stagnation_fit_pa(&profile, dx) / 5e6 - 1.0).abs() < 1e-12);
+        assert!(stagnation_fit_pa(&profile[..1], dx).is_nan());
     }
 }

@@ -122,3 +122,53 @@ fn bad_input_exits_2_naming_the_flag() {
         );
     }
 }
+
+#[test]
+fn unit_suffixes_give_the_bare_numbers_answer_and_a_wrong_unit_exits_2_naming_the_dimension() {
+    let flow = |args: &[&str]| {
+        let mut all = vec!["nozzle", "--fluid", "water", "--format", "csv"];
+        all.extend_from_slice(args);
+        let out = rockjet(&all);
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let bare = flow(&[
+        "--inlet-pressure",
+        "6e7",
+        "--inlet-temperature",
+        "330",
+        "--outlet-pressure",
+        "1e5",
+        "--diameter",
+        "0.008",
+    ]);
+    let suffixed = flow(&[
+        "--inlet-pressure",
+        "60MPa",
+        "--inlet-temperature",
+        "330K",
+        "--outlet-pressure",
+        "1bar",
+        "--diameter",
+        "8mm",
+    ]);
+    assert_eq!(bare.0, Some(0), "{}", bare.2);
+    assert_eq!(bare, suffixed);
+    let wrong = flow(&[
+        "--inlet-pressure",
+        "60mm",
+        "--inlet-temperature",
+        "330",
+        "--outlet-pressure",
+        "1e5",
+    ]);
+    assert_eq!(wrong.0, Some(2));
+    assert!(
+        wrong.2.contains("--inlet-pressure") && wrong.2.contains("expected a pressure"),
+        "{}",
+        wrong.2
+    );
+}

@@ -18,6 +18,7 @@ macro_rules! say {
 mod commands;
 mod harness;
 mod io;
+mod units;
 
 use clap::{Parser, Subcommand};
 use commands::{eos, material_point, nozzle, run, scene, verify};

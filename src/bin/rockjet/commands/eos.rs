@@ -98,18 +98,20 @@ fn evaluate(
 pub struct EosArgs {
     #[arg(long, value_enum)]
     fluid: FluidArg,
-    /// Temperature [K].
+    /// Temperature [K] (or with a unit: 330K, 56.85C).
     #[arg(
         long,
         value_name = "K",
+        value_parser = crate::units::temperature_k,
         requires = "pressure",
         conflicts_with = "input"
     )]
     temperature: Option<f64>,
-    /// Pressure [Pa].
+    /// Pressure [Pa] (or with a unit: 10MPa, 100bar).
     #[arg(
         long,
         value_name = "PA",
+        value_parser = crate::units::pressure_pa,
         requires = "temperature",
         conflicts_with = "input"
     )]

@@ -39,11 +39,12 @@ pub struct MaterialPointArgs {
     /// Run the path back to zero strain in as many steps.
     #[arg(long)]
     unload: bool,
-    /// Rate of the driving strain [1/s].
-    #[arg(long, value_name = "R", default_value_t = 1.0)]
+    /// Rate of the driving strain [1/s] (or with a unit: 1e3/s).
+    #[arg(long, value_name = "R", value_parser = crate::units::strain_rate_per_s, default_value_t = 1.0)]
     strain_rate: f64,
-    /// Lateral stress of the triaxial path [Pa] (default 0: uniaxial stress).
-    #[arg(long, value_name = "PA")]
+    /// Lateral stress of the triaxial path [Pa] (or with a unit: 10MPa; default 0: uniaxial
+    /// stress).
+    #[arg(long, value_name = "PA", value_parser = crate::units::pressure_pa)]
     confining_pressure: Option<f64>,
     /// CSV file to write (atomically).
     #[arg(long, value_name = "FILE")]

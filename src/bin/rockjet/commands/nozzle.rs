@@ -51,23 +51,29 @@ pub enum FormatArg {
 pub struct NozzleArgs {
     #[arg(long, value_enum)]
     fluid: FluidArg,
-    /// Inlet pressure [Pa].
-    #[arg(long, value_name = "PA")]
+    /// Inlet pressure [Pa] (or with a unit: 60MPa).
+    #[arg(long, value_name = "PA", value_parser = crate::units::pressure_pa)]
     inlet_pressure: f64,
-    /// Inlet temperature [K] (ignored with --sweep-temperature).
-    #[arg(long, value_name = "K", required_unless_present = "sweep_temperature")]
+    /// Inlet temperature [K] (or with a unit: 330K; ignored with --sweep-temperature).
+    #[arg(
+        long,
+        value_name = "K",
+        value_parser = crate::units::temperature_k,
+        required_unless_present = "sweep_temperature"
+    )]
     inlet_temperature: Option<f64>,
-    /// Outlet (ambient) pressure [Pa], below the inlet pressure.
-    #[arg(long, value_name = "PA")]
+    /// Outlet (ambient) pressure [Pa] (or with a unit: 0.1MPa), below the inlet pressure.
+    #[arg(long, value_name = "PA", value_parser = crate::units::pressure_pa)]
     outlet_pressure: f64,
-    /// Bore diameter [m] (default 8 mm: the seed's 4 mm jet radius).
-    #[arg(long, value_name = "M", default_value_t = Bore::default().diameter_m)]
+    /// Bore diameter [m] (or with a unit: 8mm; default 8 mm: the seed's 4 mm jet radius).
+    #[arg(long, value_name = "M", value_parser = crate::units::length_m, default_value_t = Bore::default().diameter_m)]
     diameter: f64,
-    /// Bore length [m] (the seed gives none; default 50 mm, L/d = 6.25).
-    #[arg(long, value_name = "M", default_value_t = Bore::default().length_m)]
+    /// Bore length [m] (or with a unit: 50mm; the seed gives none; default 50 mm, L/d = 6.25).
+    #[arg(long, value_name = "M", value_parser = crate::units::length_m, default_value_t = Bore::default().length_m)]
     length: f64,
-    /// Wall roughness [m] (the seed gives none; default 1.5 um, drawn steel tube).
-    #[arg(long, value_name = "M", default_value_t = Bore::default().roughness_m)]
+    /// Wall roughness [m] (or with a unit: 1.5um; the seed gives none; default 1.5 um, drawn
+    /// steel tube).
+    #[arg(long, value_name = "M", value_parser = crate::units::length_m, default_value_t = Bore::default().roughness_m)]
     roughness: f64,
     #[arg(long, value_enum, default_value = "seed")]
     friction: FrictionArg,
@@ -83,7 +89,7 @@ pub struct NozzleArgs {
     /// CSV of x, p, T, rho, u, Mach, f and Re along the bore (of the first state of a sweep).
     #[arg(long, value_name = "FILE")]
     profile: Option<PathBuf>,
-    /// Inlet temperatures T0:T1:DT [K], inclusive.
+    /// Inlet temperatures T0:T1:DT [K], inclusive (T0 and T1 may carry a unit: 300K:60C:10).
     #[arg(long, value_name = "T0:T1:DT")]
     sweep_temperature: Option<String>,
 }
@@ -128,12 +134,17 @@ fn temperatures(args: &NozzleArgs) -> Result<Vec<f64>, UsageError> {
             "--sweep-temperature {sweep}: expected T0:T1:DT with DT > 0 and T0 <= T1"
         ))
     };
-    let parts: Vec<f64> = sweep
-        .split(':')
-        .map(|x| x.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| bad())?;
+    let parts: Vec<&str> = sweep.split(':').collect();
     let [t0, t1, dt] = parts[..] else {
+        return Err(bad());
+    };
+    // DT is a difference: kelvin, with or without its K.
+    let dt = dt.trim().trim_end_matches('K').parse::<f64>();
+    let (Ok(t0), Ok(t1), Ok(dt)) = (
+        crate::units::temperature_k(t0),
+        crate::units::temperature_k(t1),
+        dt,
+    ) else {
         return Err(bad());
     };
     if !(t0.is_finite() && t1.is_finite() && dt.is_finite() && dt > 0.0 && t0 <= t1) {

@@ -38,8 +38,9 @@ pub struct RunArgs {
     /// Continue the run in DIR from its checkpoint.bin, writing into DIR.
     #[arg(long, value_name = "DIR", conflicts_with = "out")]
     resume: Option<PathBuf>,
-    /// Stop with a checkpoint at the first output time at or after T [us].
-    #[arg(long, value_name = "T")]
+    /// Stop with a checkpoint at the first output time at or after T [us] (or with a unit:
+    /// 0.2ms).
+    #[arg(long, value_name = "T", value_parser = crate::units::time_us)]
     stop_after_us: Option<f64>,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]

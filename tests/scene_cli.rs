@@ -64,3 +64,28 @@ fn run_writes_the_time_series_and_vtu_snapshots_with_their_arrays() {
         .unwrap()
         .contains("snapshot_0002.vtu"));
 }
+
+#[test]
+fn a_run_logged_to_a_file_shows_a_line_at_each_5_percent() {
+    let path = scene_file("progress", &common::tiny_scene(20.0, 10.0));
+    let out_dir = path.parent().unwrap().join("out");
+    let out = rockjet(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let log = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = log.lines().filter(|l| l.contains(" % t = ")).collect();
+    assert_eq!(lines.len(), 20, "{log}");
+    assert!(
+        lines[0]
+            .trim_start()
+            .starts_with("5 % t = 1.0"),
+        "{}",
+        lines[0]
+    );
+    assert!(lines[19].starts_with("100 % t = 20.00 of 20.00 us") && lines[19].contains("steps/s"));
+    assert!(lines.iter().all(|l| l.contains("left")));
+}

@@ -3,7 +3,8 @@
 //! `run` writes into `--out`: `time_series.csv` (time, failed count and volume, pit depth and
 //! width, the energy budget), `probes.csv` (effective stress at the scene's probes),
 //! `snapshot_NNNN.vtu` at each output interval with `run.pvd` listing them, `damage.png` and
-//! `summary.txt`. Progress (simulated time, steps per second, time left) goes to stderr.
+//! `summary.txt`. Progress (simulated time, steps per second, time left) goes to stderr: a bar
+//! on a terminal, a line at each 5 % elsewhere (`crate::io::progress`).
 //! A scene that is inconsistent or too big exits 2; a run that fails exits 1 with the reason,
 //! after writing what it had.
 //!
@@ -17,6 +18,8 @@
 
 use super::scene::{load, refused};
 use crate::io::plot::FieldPlot;
+use crate::io::progress::Progress;
+
 use crate::io::vtu::{write_collection, write_snapshot};
 use crate::io::{write_atomic, write_csv};
 use crate::UsageError;
@@ -24,7 +27,6 @@ use anyhow::Context;
 use rockjet::scene::{JetRun, ResolvedScene};
 use rockjet::sph::solver::Simulation;
 use serde::Serialize;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -57,7 +59,7 @@ fn resume<const D: usize>(
     scene: &Path,
     run: &mut JetRun<D>,
     probes: usize,
-) -> Result<Progress, UsageError> {
+) -> Result<OutputState, UsageError> {
     let bytes = std::fs::read(checkpoint).map_err(|e| {
         UsageError(format!(
             "--resume: cannot read {}: {e}",
@@ -74,7 +76,7 @@ fn resume<const D: usize>(
     let extra = run
         .restore_checkpoint(&bytes)
         .map_err(|e| refuse(e.to_string()))?;
-    Progress::from_words(&extra, probes)
+    OutputState::from_words(&extra, probes)
         .ok_or_else(|| refuse("its output bookkeeping is corrupt".into()))
 }
 
@@ -159,7 +161,7 @@ fn probes_csv(names: &[String], rows: &[Row]) -> String {
 }
 
 /// What the output loop keeps besides the run; saved in the checkpoint's extra words.
-struct Progress {
+struct OutputState {
     /// The output time reached [s].
     next_s: f64,
     /// Time of the last checkpoint [s].
@@ -167,7 +169,7 @@ struct Progress {
     rows: Vec<Row>,
 }
 
-impl Progress {
+impl OutputState {
     fn to_words(&self) -> Vec<u64> {
         let mut w = vec![self.next_s.to_bits(), self.checkpoint_s.to_bits()];
         for row in &self.rows {
@@ -183,7 +185,7 @@ impl Progress {
         if rows.is_empty() || rows.len() % row_words != 0 {
             return None;
         }
-        Some(Progress {
+        Some(OutputState {
             next_s: finite(head[0])?,
             checkpoint_s: finite(head[1])?,
             rows: rows.chunks_exact(row_words).map(Row::from_words).collect(),
@@ -247,7 +249,7 @@ fn run_in<const D: usize>(
     let checkpoint_interval = scene.checkpoint_interval_s;
     let checkpoint_path = out.join(CHECKPOINT);
     let probe_names: Vec<String> = scene.probes.iter().map(|p| p.name.clone()).collect();
-    let mut state = Progress {
+    let mut state = OutputState {
         next_s: 0.0,
         checkpoint_s: 0.0,
         rows: Vec::new(),
@@ -263,7 +265,7 @@ fn run_in<const D: usize>(
     }
     let started = Instant::now();
     let (steps_at_start, time_at_start_s) = (run.sim.steps(), run.sim.time_s());
-    let progress = std::io::stderr().is_terminal();
+    let mut progress = Progress::on_stderr();
     let mut record = !options.resume;
     loop {
         if record {
@@ -325,18 +327,16 @@ fn run_in<const D: usize>(
         state.next_s = next;
         let steps_before = run.sim.steps();
         run.advance_to(next, |sim| {
-            if progress && sim.steps() % 50 == 0 {
-                let wall = started.elapsed().as_secs_f64();
-                let left = wall * (end - sim.time_s()) / sim.time_s().max(1e-30);
-                eprint!(
-                    "\r  t = {:.2} us of {:.2}, {} particles, {:.0} steps/s, about {:.0} s left   ",
-                    sim.time_s() * 1e6,
-                    end * 1e6,
-                    sim.particles.len(),
-                    (sim.steps() - steps_at_start) as f64 / wall,
-                    left
-                );
-            }
+            // Of this session's part of the run (a resumed run starts part-way).
+            let fraction = (sim.time_s() - time_at_start_s) / (end - time_at_start_s);
+            let rate = (sim.steps() - steps_at_start) as f64 / started.elapsed().as_secs_f64();
+            let detail = format!(
+                "t = {:.2} of {:.2} us, {} particles, {rate:.0} steps/s",
+                sim.time_s() * 1e6,
+                end * 1e6,
+                sim.particles.len()
+            );
+            progress.update(fraction, &detail, &mut std::io::stderr());
         })
         .with_context(|| {
             format!(
@@ -346,9 +346,7 @@ fn run_in<const D: usize>(
             )
         })?;
     }
-    if progress {
-        eprintln!();
-    }
+    progress.finish(&mut std::io::stderr());
     let sim = &run.sim;
     let last = state.rows.last().expect("at least the initial row");
     let summary = format!(

@@ -7,9 +7,9 @@
 use crate::harness::report::write_summary;
 use crate::harness::tolerances::{Mode, ToleranceTable};
 use crate::harness::{cases, run_case, CaseOutcome};
+use crate::io::progress::Progress;
 use crate::io::temporary_path;
 use crate::UsageError;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -92,19 +92,19 @@ pub fn run(args: VerifyArgs) -> anyhow::Result<bool> {
         .iter()
         .filter(|c| selected.is_empty() || selected.iter().any(|s| s == c.name()))
         .collect();
-    let progress = std::io::stderr().is_terminal();
     let started = Instant::now();
+    // By case count: the cases' costs differ, so the time left is a rough guide.
+    let mut progress = Progress::on_stderr();
     let mut outcomes: Vec<CaseOutcome> = Vec::new();
     for (i, case) in chosen.iter().enumerate() {
-        if progress {
-            eprintln!(
-                "[{}/{}] {} ... (elapsed {:.1} s)",
-                i + 1,
-                chosen.len(),
-                case.name(),
-                started.elapsed().as_secs_f64()
-            );
-        }
+        let detail = format!("case {} of {}: {}", i + 1, chosen.len(), case.name());
+        progress.update(
+            i as f64 / chosen.len() as f64,
+            &detail,
+            &mut std::io::stderr(),
+        );
+        // The case's own lines follow on stdout: end the bar's line first.
+        progress.finish(&mut std::io::stderr());
         let outcome = run_case(case.as_ref(), &table, out, mode);
         print_outcome(&outcome)?;
         outcomes.push(outcome);

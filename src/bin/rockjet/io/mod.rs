@@ -5,6 +5,7 @@
 //! (or a crash) never sees half a file.
 
 pub mod plot;
+pub mod progress;
 pub mod vtu;
 
 use serde::Serialize;

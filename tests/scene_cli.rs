@@ -80,9 +80,7 @@ fn a_run_logged_to_a_file_shows_a_line_at_each_5_percent() {
     let lines: Vec<&str> = log.lines().filter(|l| l.contains(" % t = ")).collect();
     assert_eq!(lines.len(), 20, "{log}");
     assert!(
-        lines[0]
-            .trim_start()
-            .starts_with("5 % t = 1.0"),
+        lines[0].trim_start().starts_with("5 % t = 1.0"),
         "{}",
         lines[0]
     );

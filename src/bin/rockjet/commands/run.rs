@@ -395,7 +395,7 @@ fn damage_map<const D: usize>(
         title: &title,
         x_label: "x [mm]",
         y_label: "depth axis [mm]",
-        value_label: "damage D",
+        value_label: "damage D [-]",
         points,
         value_range: (0.0, 1.0),
     }

@@ -38,6 +38,47 @@ fn write_png(
     commit(&temporary, path)
 }
 
+/// A tick label for `v` on an axis spanning `span`: as many decimals as the span needs (none on
+/// an axis of counts: "300", not "300.000"), scientific beyond 1e5 or below 1e-3.
+fn tick(v: f64, span: f64) -> String {
+    let magnitude = v.abs();
+    if magnitude != 0.0 && !(1e-3..1e5).contains(&magnitude) {
+        return format!("{v:.2e}");
+    }
+    let decimals = (2.0 - span.abs().max(1e-300).log10().floor()).clamp(0.0, 6.0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// The colour of series `index` labelled `label`: each fluid family keeps its hue in every
+/// report (water blue, CO2 red, the seed's Table 1 set purple, references black), its n-th
+/// series a lighter shade; other series take the palette in order.
+fn series_colour(series: &[Series], index: usize) -> RGBAColor {
+    let family = |label: &str| -> Option<(u8, u8, u8)> {
+        let l = label.to_lowercase();
+        if l.contains("exact") || l.contains("bound") || l.contains("reference") {
+            Some((0, 0, 0))
+        } else if l.contains("seed") {
+            Some((120, 40, 160))
+        } else if l.contains("water") {
+            Some((20, 80, 200))
+        } else if l.contains("co2") {
+            Some((200, 30, 30))
+        } else {
+            None
+        }
+    };
+    let Some((r, g, b)) = family(&series[index].label) else {
+        return Palette99::pick(index).to_rgba();
+    };
+    let shade = series[..index]
+        .iter()
+        .filter(|s| family(&s.label) == Some((r, g, b)))
+        .count()
+        % 4;
+    let lighten = |c: u8| c + ((255 - c) as f64 * 0.22 * shade as f64) as u8;
+    RGBColor(lighten(r), lighten(g), lighten(b)).to_rgba()
+}
+
 /// One named line of points.
 pub struct Series {
     pub label: String,
@@ -93,18 +134,19 @@ impl LinePlot<'_> {
                     .x_desc(self.x_label)
                     .y_desc(self.y_label)
                     .label_style(("sans-serif", 16))
+                    .x_label_formatter(&|v: &f64| tick(*v, x1 - x0))
                     .y_label_formatter(&|v: &f64| {
                         if self.log_y {
                             format!("{v:.0e}")
                         } else {
-                            format!("{v:.3}")
+                            tick(*v, y1 - y0)
                         }
                     })
                     .axis_desc_style(("sans-serif", 20))
                     .draw()
                     .map_err(|e| err(&e))?;
                 for (i, series) in self.series.iter().enumerate() {
-                    let colour = Palette99::pick(i).to_rgba();
+                    let colour = series_colour(&self.series, i);
                     let style = ShapeStyle::from(colour).stroke_width(2);
                     let data = series
                         .points
@@ -135,7 +177,7 @@ impl LinePlot<'_> {
                 .map_err(|e| err(&e))?);
         }
         for (i, series) in self.series.iter().enumerate() {
-            let style = ShapeStyle::from(Palette99::pick(i).to_rgba()).stroke_width(3);
+            let style = ShapeStyle::from(series_colour(&self.series, i)).stroke_width(3);
             let y = 60 + 26 * i as i32;
             legend_area
                 .draw(&PathElement::new(vec![(10, y), (40, y)], style))
@@ -212,6 +254,8 @@ impl FieldPlot<'_> {
             .x_desc(self.x_label)
             .y_desc(self.y_label)
             .label_style(("sans-serif", 16))
+            .x_label_formatter(&|v: &f64| tick(*v, x1 - x0))
+            .y_label_formatter(&|v: &f64| tick(*v, y1 - y0))
             .axis_desc_style(("sans-serif", 20))
             .draw()
             .map_err(|e| err(&e))?;
@@ -235,7 +279,7 @@ impl FieldPlot<'_> {
                 .map_err(|e| err(&e))?;
             legend_area
                 .draw(&Text::new(
-                    format!("{:.2}", v0 + t * span),
+                    tick(v0 + t * span, span),
                     (48, y + 10),
                     ("sans-serif", 16),
                 ))
@@ -248,6 +292,34 @@ impl FieldPlot<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ticks_have_the_decimals_their_axis_needs() {
+        assert_eq!(tick(300.0, 300.0), "300");
+        assert_eq!(tick(0.25, 1.0), "0.25");
+        assert_eq!(tick(0.125, 0.05), "0.1250");
+        assert_eq!(tick(6e7, 1e8), "6.00e7");
+        assert_eq!(tick(0.0, 1e8), "0");
+    }
+
+    #[test]
+    fn a_fluid_keeps_its_hue_and_its_series_get_shades() {
+        let named = |label: &str| Series {
+            label: label.into(),
+            points: vec![],
+            dashed: false,
+        };
+        let series = [
+            named("water, switch"),
+            named("CO2, switch"),
+            named("water, fixed"),
+            named("exact"),
+        ];
+        assert_eq!(series_colour(&series, 0), RGBColor(20, 80, 200).to_rgba());
+        assert_eq!(series_colour(&series, 1), RGBColor(200, 30, 30).to_rgba());
+        assert_ne!(series_colour(&series, 2), series_colour(&series, 0));
+        assert_eq!(series_colour(&series, 3), RGBColor(0, 0, 0).to_rgba());
+    }
 
     #[test]
     fn the_embedded_font_parses() {

@@ -615,8 +615,8 @@ impl Case for ImpingingJet {
             };
             LinePlot {
                 title: &format!("Impinging {} jet on a rigid wall: wall pressure over the exact stagnation pressure", jet.name),
-                x_label: "r / R",
-                y_label: "p / p0",
+                x_label: "r / R [-]",
+                y_label: "p / p0 [-]",
                 log_y: false,
                 series: Numerics::ALL.into_iter().map(of_jet).collect(),
             }
@@ -633,7 +633,7 @@ impl Case for ImpingingJet {
             LinePlot {
                 title: &format!("Impinging {} jet on a rigid wall (R / dx = {finest}): wall force over the jet's momentum flux", jet.name),
                 x_label: "t [us]",
-                y_label: "F / (rho u^2 pi R^2)",
+                y_label: "F / (rho u^2 pi R^2) [-]",
                 log_y: false,
                 series: Numerics::ALL.into_iter().map(history).collect(),
             }

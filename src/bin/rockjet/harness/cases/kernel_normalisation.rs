@@ -232,7 +232,7 @@ impl KernelNormalisation {
         }
         LinePlot {
             title: "Lattice sum error |sum W dx^D - 1| (floored at 1e-16)",
-            x_label: "h / dx",
+            x_label: "h / dx [-]",
             y_label: "sum_w_error [-]",
             log_y: true,
             series,

@@ -210,8 +210,8 @@ impl Case for NohRz {
             .collect();
         LinePlot {
             title: "Spherical Noh in r-z at t = 0.6: density against distance from the origin",
-            x_label: "R",
-            y_label: "rho",
+            x_label: "r [-] (dimensionless)",
+            y_label: "rho [-] (dimensionless)",
             log_y: false,
             series: vec![
                 profile_series(&finest.profile, true, "SPH within 2h of the axis"),

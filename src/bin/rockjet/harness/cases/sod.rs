@@ -133,8 +133,8 @@ impl Case for Sod {
         }
         LinePlot {
             title: "Sod shock tube, density at t = 0.2",
-            x_label: "x",
-            y_label: "rho",
+            x_label: "x [-] (dimensionless)",
+            y_label: "rho [-] (dimensionless)",
             log_y: false,
             series,
         }
@@ -147,7 +147,7 @@ impl Case for Sod {
         LinePlot {
             title: "Sod: L1 error against wall time (one point per resolution)",
             x_label: "wall time [s]",
-            y_label: "L1 error",
+            y_label: "L1 error of rho [-]",
             log_y: true,
             series: vec![
                 trade("L1(rho)", |r| r.l1_rho),

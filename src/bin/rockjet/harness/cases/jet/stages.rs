@@ -75,7 +75,7 @@ impl Case for JetDamageStages {
         plot(
             "failed_count.png",
             "Failed rock particles against seed time, CO2 340 K",
-            "failed particles",
+            "failed particles [count]",
             &|o| o.failed_count as f64,
         )?;
         plot(

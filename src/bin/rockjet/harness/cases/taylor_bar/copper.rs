@@ -273,7 +273,7 @@ impl Case for TaylorBar {
         LinePlot {
             title: "Copper Taylor bar: error against wall time (one point per resolution)",
             x_label: "wall time [s]",
-            y_label: "relative error",
+            y_label: "relative error [-]",
             log_y: true,
             series: vec![
                 series(&rz, "foot radius, r-z", wall, |r| r.foot_radius_error),
@@ -299,7 +299,7 @@ impl Case for TaylorBar {
         let most = rows.iter().map(|r| r.r0_over_dx).fold(0.0, f64::max);
         LinePlot {
             title: "Copper Taylor bar: final foot radius against resolution",
-            x_label: "R0 / dx",
+            x_label: "R0 / dx [-]",
             y_label: "foot radius [mm]",
             log_y: false,
             series: vec![

@@ -161,7 +161,7 @@ impl Case for HjcRodDamage {
         LinePlot {
             title: "HJC rods: mean damage along the rod (wall at z = 0)",
             x_label: "z [mm]",
-            y_label: "mean damage",
+            y_label: "mean damage [-]",
             log_y: false,
             series: HJC_DAMAGE_SPEEDS_M_S
                 .iter()

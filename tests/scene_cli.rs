@@ -87,3 +87,28 @@ fn a_run_logged_to_a_file_shows_a_line_at_each_5_percent() {
     assert!(lines[19].starts_with("100 % t = 20.00 of 20.00 us") && lines[19].contains("steps/s"));
     assert!(lines.iter().all(|l| l.contains("left")));
 }
+
+#[test]
+fn run_animate_writes_a_gif_with_a_frame_per_output() {
+    let path = scene_file("animate", &common::tiny_scene(20.0, 10.0));
+    let out_dir = path.parent().unwrap().join("out");
+    let out = rockjet(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--animate",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let gif = std::fs::read(out_dir.join("damage.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    // One graphic control extension (0x21 0xF9, 4 bytes) per frame: outputs at 0, 10, 20 us.
+    let frames = gif.windows(3).filter(|w| w == &[0x21, 0xf9, 0x04]).count();
+    assert_eq!(frames, 3);
+    assert!(out_dir.join("damage.png").exists());
+}

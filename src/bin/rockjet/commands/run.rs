@@ -2,8 +2,8 @@
 //!
 //! `run` writes into `--out`: `time_series.csv` (time, failed count and volume, pit depth and
 //! width, the energy budget), `probes.csv` (effective stress at the scene's probes),
-//! `snapshot_NNNN.vtu` at each output interval with `run.pvd` listing them, `damage.png` and
-//! `summary.txt`. Progress (simulated time, steps per second, time left) goes to stderr: a bar
+//! `snapshot_NNNN.vtu` at each output interval with `run.pvd` listing them, `damage.png` (and
+//! with `--animate` `damage.gif`, a frame per output) and `summary.txt`. Progress (simulated time, steps per second, time left) goes to stderr: a bar
 //! on a terminal, a line at each 5 % elsewhere (`crate::io::progress`).
 //! A scene that is inconsistent or too big exits 2; a run that fails exits 1 with the reason,
 //! after writing what it had.
@@ -17,15 +17,14 @@
 //! differs) or a missing or corrupt one exits 2.
 
 use super::scene::{load, refused};
-use crate::io::plot::FieldPlot;
+use crate::io::plot::{write_animation, FieldPlot};
 use crate::io::progress::Progress;
 
-use crate::io::vtu::{write_collection, write_snapshot};
+use crate::io::vtu::{read_damage_slice, write_collection, write_snapshot};
 use crate::io::{write_atomic, write_csv};
 use crate::UsageError;
 use anyhow::Context;
-use rockjet::scene::{JetRun, ResolvedScene};
-use rockjet::sph::solver::Simulation;
+use rockjet::scene::{JetRun, ResolvedScene, ROCK};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -44,6 +43,9 @@ pub struct RunArgs {
     /// 0.2ms).
     #[arg(long, value_name = "T", value_parser = crate::units::time_us)]
     stop_after_us: Option<f64>,
+    /// Also write damage.gif: the damage map at every output, as an animation.
+    #[arg(long)]
+    animate: bool,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
@@ -200,6 +202,8 @@ struct RunOptions<'a> {
     resume: bool,
     /// Stop cleanly with a checkpoint at the first output time at or after this [s].
     stop_after_s: Option<f64>,
+    /// Write damage.gif beside damage.png.
+    animate: bool,
 }
 
 /// Runs `rockjet run` from its flags.
@@ -209,6 +213,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<bool> {
         out,
         resume,
         stop_after_us,
+        animate,
         threads,
     } = args;
     super::set_threads(threads)?;
@@ -222,6 +227,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<bool> {
         out: resume.as_deref().unwrap_or(&out),
         resume: resume.is_some(),
         stop_after_s: stop_after_us.map(|t| t * 1e-6),
+        animate,
     };
     run_scene(&scene, &options)
 }
@@ -289,7 +295,7 @@ fn run_in<const D: usize>(
                 .rows
                 .iter()
                 .enumerate()
-                .map(|(k, row)| (row.time_s, format!("snapshot_{k:04}.vtu")))
+                .map(|(k, row)| (row.time_s, snapshot_name(k)))
                 .collect();
             if let Some((_, file)) = snapshots.last() {
                 write_snapshot(&out.join(file), &run.sim)?;
@@ -362,43 +368,52 @@ fn run_in<const D: usize>(
         last.pit_width_m * 1e3
     );
     write_atomic(&out.join("summary.txt"), summary.as_bytes())?;
-    damage_map(sim, &out.join("damage.png"), dx)?;
+    damage_pictures(out, &state.rows, dx, options.animate)?;
     say!("{}", summary.trim_end())?;
     Ok(true)
 }
 
-/// The rock's damage at the end in the plane through the axis (in 3-D the particles within half
-/// a spacing of the x-z symmetry plane), mirrored across the axis to show the whole pit [mm].
-fn damage_map<const D: usize>(
-    sim: &Simulation<D>,
-    path: &Path,
+/// The name of the snapshot of output `k`.
+fn snapshot_name(k: usize) -> String {
+    format!("snapshot_{k:04}.vtu")
+}
+
+/// The rock's damage at output `k` in the plane through the axis, read back from its snapshot
+/// (in 3-D the particles within half a spacing of the x-z symmetry plane), mirrored across the
+/// axis to show the whole pit [mm].
+fn damage_frame(
+    out: &Path,
+    k: usize,
+    time_s: f64,
     spacing_m: f64,
-) -> anyhow::Result<()> {
-    let p = &sim.particles;
-    let in_plane = |i: usize| D == 2 || p.position_m[i][1] < 0.5 * spacing_m;
-    let points = (0..p.len())
-        .filter(|&i| p.material[i] == rockjet::scene::ROCK && in_plane(i))
-        .flat_map(|i| {
-            let (x, y, d) = (
-                p.position_m[i][0] * 1e3,
-                p.position_m[i][D - 1] * 1e3,
-                sim.damage(i),
-            );
-            [(x, y, d), (-x, y, d)]
-        })
-        .collect();
-    let title = format!(
-        "Rock damage at {:.1} us (mirrored across the jet axis)",
-        sim.time_s() * 1e6
-    );
-    FieldPlot {
-        title: &title,
-        x_label: "x [mm]",
-        y_label: "depth axis [mm]",
+) -> anyhow::Result<FieldPlot<'static>> {
+    let points = read_damage_slice(&out.join(snapshot_name(k)), ROCK, spacing_m)?;
+    Ok(FieldPlot {
+        title: format!(
+            "Rock damage at {:.1} us (mirrored across the jet axis)",
+            time_s * 1e6
+        ),
+        x_label: "distance from the jet axis [mm]",
+        y_label: "height above the rock surface [mm]",
         value_label: "damage D [-]",
         points,
         value_range: (0.0, 1.0),
+        extent: None,
+    })
+}
+
+/// `damage.png` at the last output and, with `--animate`, `damage.gif` with a frame per
+/// output (0.2 s each), both from the snapshots on disk (so a resumed run draws the whole run).
+fn damage_pictures(out: &Path, rows: &[Row], spacing_m: f64, animate: bool) -> anyhow::Result<()> {
+    let last = rows.len() - 1;
+    damage_frame(out, last, rows[last].time_s, spacing_m)?.write(&out.join("damage.png"))?;
+    if animate {
+        let frames = rows
+            .iter()
+            .enumerate()
+            .map(|(k, row)| damage_frame(out, k, row.time_s, spacing_m))
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        write_animation(&out.join("damage.gif"), &frames, 200)?;
     }
-    .write(path)?;
     Ok(())
 }

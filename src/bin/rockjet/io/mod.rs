@@ -27,6 +27,8 @@ pub enum OutputError {
         #[source]
         source: csv::Error,
     },
+    #[error("cannot read back {path}: {message}")]
+    Read { path: PathBuf, message: String },
     #[error("cannot draw {path}: {message}")]
     Plot { path: PathBuf, message: String },
 }

@@ -25,7 +25,7 @@ const HEIGHT: u32 = 650;
 const LEGEND_WIDTH: u32 = 300;
 
 /// Draws with `draw` into a temporary file beside `path`, then renames it into place.
-fn write_png(
+fn write_image(
     path: &Path,
     draw: impl FnOnce(&Path) -> Result<(), String>,
 ) -> Result<(), OutputError> {
@@ -99,7 +99,7 @@ pub struct LinePlot<'a> {
 impl LinePlot<'_> {
     /// Draws the plot into `path` (PNG, 1200 x 650 pixels), atomically.
     pub fn write(&self, path: &Path) -> Result<(), OutputError> {
-        write_png(path, |temporary| self.draw(temporary))
+        write_image(path, |temporary| self.draw(temporary))
     }
 
     fn draw(&self, path: &Path) -> Result<(), String> {
@@ -196,7 +196,7 @@ impl LinePlot<'_> {
 
 /// A scatter of points coloured by a value (a particle field), with a colour bar beside it.
 pub struct FieldPlot<'a> {
-    pub title: &'a str,
+    pub title: String,
     pub x_label: &'a str,
     pub y_label: &'a str,
     pub value_label: &'a str,
@@ -204,6 +204,49 @@ pub struct FieldPlot<'a> {
     pub points: Vec<(f64, f64, f64)>,
     /// Values are clamped into this range for the colours.
     pub value_range: (f64, f64),
+    /// The axes' (x0, x1, y0, y1); None: the points' own extent.
+    pub extent: Option<[f64; 4]>,
+}
+
+/// The (x0, x1, y0, y1) of the finite points; None when there are none.
+fn extent_of(points: &[(f64, f64, f64)]) -> Option<[f64; 4]> {
+    let finite = points
+        .iter()
+        .filter(|(x, y, v)| x.is_finite() && y.is_finite() && v.is_finite());
+    let e = finite.fold([f64::MAX, f64::MIN, f64::MAX, f64::MIN], |e, &(x, y, _)| {
+        [e[0].min(x), e[1].max(x), e[2].min(y), e[3].max(y)]
+    });
+    (e[0] <= e[1]).then_some(e)
+}
+
+/// Writes `frames` as an animated GIF, `delay_ms` per frame, on the axes that hold every frame
+/// (one file, written to a temporary name and renamed).
+pub fn write_animation(
+    path: &Path,
+    frames: &[FieldPlot],
+    delay_ms: u32,
+) -> Result<(), OutputError> {
+    let extent = frames
+        .iter()
+        .filter_map(|f| extent_of(&f.points))
+        .reduce(|a, b| {
+            [
+                a[0].min(b[0]),
+                a[1].max(b[1]),
+                a[2].min(b[2]),
+                a[3].max(b[3]),
+            ]
+        });
+    write_image(path, |temporary| {
+        let extent = extent.ok_or("no finite points to animate")?;
+        let root = BitMapBackend::gif(temporary, (WIDTH + LEGEND_WIDTH, HEIGHT), delay_ms)
+            .map_err(|e| e.to_string())?
+            .into_drawing_area();
+        for frame in frames {
+            frame.draw_on(&root, extent)?;
+        }
+        Ok(())
+    })
 }
 
 /// Blue (low) through green to red (high).
@@ -220,30 +263,36 @@ fn colour_of(t: f64) -> RGBColor {
 impl FieldPlot<'_> {
     /// Draws the plot into `path` (PNG, 1200 x 650 pixels), atomically.
     pub fn write(&self, path: &Path) -> Result<(), OutputError> {
-        write_png(path, |temporary| self.draw(temporary))
+        write_image(path, |temporary| self.draw(temporary))
     }
 
     fn draw(&self, path: &Path) -> Result<(), String> {
+        let extent = self
+            .extent
+            .or_else(|| extent_of(&self.points))
+            .ok_or("no finite points to plot")?;
+        let root = BitMapBackend::new(path, (WIDTH + LEGEND_WIDTH, HEIGHT)).into_drawing_area();
+        self.draw_on(&root, extent)
+    }
+
+    /// Draws one frame onto `root` (a PNG's or a GIF's next frame) on the axes `extent`.
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+        [x0, x1, y0, y1]: [f64; 4],
+    ) -> Result<(), String> {
         let err = |e: &dyn std::fmt::Display| e.to_string();
         let finite = self
             .points
             .iter()
             .filter(|(x, y, v)| x.is_finite() && y.is_finite() && v.is_finite());
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for &(x, y, _) in finite.clone() {
-            (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-        }
-        if x0 > x1 {
-            return Err("no finite points to plot".into());
-        }
         let (v0, v1) = self.value_range;
         let span = (v1 - v0).max(1e-300);
-        let root = BitMapBackend::new(path, (WIDTH + LEGEND_WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let (plot_area, legend_area) = root.split_horizontally(WIDTH);
         let pad = 0.03 * (x1 - x0).max(y1 - y0).max(1e-12);
         let mut chart = ChartBuilder::on(&plot_area)
-            .caption(self.title, ("sans-serif", 24))
+            .caption(self.title.as_str(), ("sans-serif", 24))
             .margin(20)
             .x_label_area_size(55)
             .y_label_area_size(90)

@@ -119,6 +119,62 @@ pub fn write_snapshot<const D: usize>(path: &Path, sim: &Simulation<D>) -> Resul
     write_atomic(path, s.as_bytes())
 }
 
+/// The numbers of the ASCII DataArray that follows `header` in a snapshot's text.
+fn data_array<'a>(text: &'a str, header: &str) -> Option<impl Iterator<Item = f64> + 'a> {
+    const OPEN: &str = "format=\"ascii\">";
+    let start = text.find(header)?;
+    let body = &text[start..];
+    let body = &body[body.find(OPEN)? + OPEN.len()..];
+    let body = &body[..body.find("</DataArray>")?];
+    Some(
+        body.split_whitespace()
+            .map(|x| x.parse().unwrap_or(f64::NAN)),
+    )
+}
+
+/// The rock's damage in the plane through the jet axis from a snapshot of [`write_snapshot`]:
+/// (distance from the axis [mm], height [mm], damage) per rock particle (material `rock`),
+/// mirrored across the axis. In 3-D (points off the x-z plane) the particles within half a
+/// spacing of it.
+pub fn read_damage_slice(
+    path: &Path,
+    rock: u16,
+    spacing_m: f64,
+) -> Result<Vec<(f64, f64, f64)>, OutputError> {
+    let corrupt = |what: &str| OutputError::Read {
+        path: path.into(),
+        message: format!("no {what}"),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| OutputError::Read {
+        path: path.into(),
+        message: e.to_string(),
+    })?;
+    let points: Vec<f64> = data_array(&text, "<Points>")
+        .ok_or_else(|| corrupt("points"))?
+        .collect();
+    let damage: Vec<f64> = data_array(&text, "Name=\"damage\"")
+        .ok_or_else(|| corrupt("damage"))?
+        .collect();
+    let material: Vec<f64> = data_array(&text, "Name=\"material_id\"")
+        .ok_or_else(|| corrupt("material ids"))?
+        .collect();
+    if points.len() != 3 * damage.len() || damage.len() != material.len() {
+        return Err(corrupt("consistent arrays"));
+    }
+    let xyz: Vec<&[f64]> = points.chunks_exact(3).collect();
+    // The plane has z = 0 everywhere; r-z and 3-D carry the height in z.
+    let planar = xyz.iter().all(|p| p[2] == 0.0);
+    Ok((0..damage.len())
+        .filter(|&i| material[i] == f64::from(rock))
+        .filter(|&i| planar || xyz[i][1].abs() < 0.5 * spacing_m)
+        .flat_map(|i| {
+            let height = if planar { xyz[i][1] } else { xyz[i][2] };
+            let (r, z, d) = (xyz[i][0] * 1e3, height * 1e3, damage[i]);
+            [(r, z, d), (-r, z, d)]
+        })
+        .collect())
+}
+
 /// Writes the `.pvd` collection of (time [s], file name) snapshots.
 pub fn write_collection(path: &Path, snapshots: &[(f64, String)]) -> Result<(), OutputError> {
     let mut s = String::from(

@@ -350,7 +350,9 @@ impl EosCoolprop {
     /// The error plots over T and over log p.
     fn plot(&self, ctx: &CaseContext, rows: &[(FluidKind, ErrorRow)]) -> Result<(), HarnessError> {
         self.plot_over(ctx, rows, "T [K]", "t", |r| r.temperature_k)?;
-        self.plot_over(ctx, rows, "log10(p / Pa) [-]", "p", |r| r.pressure_pa.log10())
+        self.plot_over(ctx, rows, "log10(p / Pa) [-]", "p", |r| {
+            r.pressure_pa.log10()
+        })
     }
 
     /// Per fluid, the largest error of each property in bins of `axis`, with two gates dashed.

@@ -10,6 +10,7 @@
 
 pub mod eos;
 pub mod kernel;
+pub mod keyword;
 pub mod material;
 pub mod morphology;
 pub mod nozzle;

@@ -112,3 +112,55 @@ fn run_animate_writes_a_gif_with_a_frame_per_output() {
     assert_eq!(frames, 3);
     assert!(out_dir.join("damage.png").exists());
 }
+
+#[test]
+fn a_rock_deck_in_one_unit_system_exports_to_another_and_reads_back_the_same_rock() {
+    let export = |scene: &std::path::Path, units: &str| {
+        let out = rockjet(&[
+            "keyword",
+            "export",
+            scene.to_str().unwrap(),
+            "--units",
+            units,
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let with_deck = |name: &str, deck: &str, units: &str| {
+        let text = TINY.replace(
+            "depth_mm = 5.0",
+            &format!("depth_mm = 5.0\nkeyword_file = \"rock.k\"\nkeyword_units = \"{units}\""),
+        );
+        let scene = scene_file(name, &text);
+        std::fs::write(scene.parent().unwrap().join("rock.k"), deck).unwrap();
+        scene
+    };
+    let plain = scene_file("deck-plain", TINY);
+    let in_mbar = export(&plain, "g-cm-us");
+    let from_mbar = with_deck("deck-mbar", &in_mbar, "g-cm-us");
+    let in_mpa = export(&from_mbar, "ton-mm-s");
+    let from_mpa = with_deck("deck-mpa", &in_mpa, "ton-mm-s");
+    assert_eq!(export(&from_mpa, "ton-mm-s"), in_mpa);
+    assert_eq!(export(&from_mpa, "g-cm-us"), in_mbar);
+    let out = rockjet(&["scene", "check", from_mpa.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    // A malformed card: exit 2 naming the deck, its line and the field.
+    let broken = with_deck("deck-broken", &in_mpa.replace("      0.79", "     0.7x9"), "ton-mm-s");
+    let out = rockjet(&[
+        "run",
+        broken.to_str().unwrap(),
+        "--out",
+        broken.parent().unwrap().join("out").to_str().unwrap(),
+    ]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{said}");
+    assert!(
+        said.contains("rock.k: line 5") && said.contains("field A"),
+        "{said}"
+    );
+}

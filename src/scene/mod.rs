@@ -71,6 +71,16 @@ pub enum SceneError {
         /// The range it must lie in.
         reason: &'static str,
     },
+    /// The rock's LS-DYNA deck could not be read ([`crate::keyword`]).
+    #[error("rock.keyword_file {file}: line {line}: {message}")]
+    Keyword {
+        /// The deck, as the scene names it.
+        file: String,
+        /// Its line (1-based).
+        line: usize,
+        /// What is wrong there.
+        message: String,
+    },
     /// A key's value names something not available yet.
     #[error("{key} = \"{value}\" is not available yet: {reason}")]
     Unsupported {

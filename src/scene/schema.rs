@@ -5,6 +5,7 @@
 use super::{ResolvedScene, SceneError};
 use crate::eos::gruneisen::GruneisenParameters;
 use crate::eos::FluidKind;
+use crate::keyword::{read_hjc, UnitSystem};
 use crate::material::hjc::HjcParameters;
 use crate::sph::geometry::Geometry;
 use crate::sph::settings::SphSettings;
@@ -150,6 +151,18 @@ pub struct Rock {
     /// HJC parameters overriding the seed's Table 2 (SI names of `HjcParameters`).
     #[serde(default)]
     pub hjc: HjcParameters,
+    /// An LS-DYNA deck with the rock's *MAT_111 in place of `[rock.hjc]`, relative to the scene
+    /// file. The library does not read files: the caller passes the deck's text to
+    /// [`Scene::with_rock_deck`], and a scene that names a deck resolves only after that.
+    #[serde(default)]
+    pub keyword_file: Option<String>,
+    /// The deck's unit system: `kg-m-s`, `g-cm-us`, `ton-mm-s` or `kg-mm-ms` (required with a
+    /// deck: LS-DYNA has no units of its own).
+    #[serde(default)]
+    pub keyword_units: Option<String>,
+    /// Whether the deck's parameters are in `hjc`.
+    #[serde(skip)]
+    deck_read: bool,
     /// What a fully damaged particle keeps: `hjc-residual` (HJC's B P*^N, the seed's) or `none`
     /// (pressure only: `ShearFreeWhenFailed`).
     #[serde(default)]
@@ -374,6 +387,41 @@ impl Scene {
 
     /// The scene resolved into SI units with its nozzle flow and jet fluid ([`ResolvedScene`]).
     pub fn resolve(&self) -> Result<ResolvedScene, SceneError> {
+        if let (Some(file), false) = (&self.rock.keyword_file, self.rock.deck_read) {
+            return Err(SceneError::Unsupported {
+                key: "rock.keyword_file",
+                value: file.clone(),
+                reason: "the deck has not been read (Scene::with_rock_deck)",
+            });
+        }
         ResolvedScene::new(self.clone())
+    }
+
+    /// The scene with the rock's HJC parameters from the text of its `rock.keyword_file`, in
+    /// `rock.keyword_units` ([`crate::keyword`]).
+    pub fn with_rock_deck(mut self, deck: &str) -> Result<Self, SceneError> {
+        let Some(file) = self.rock.keyword_file.clone() else {
+            return Ok(self);
+        };
+        let units_name = self.rock.keyword_units.clone().unwrap_or_default();
+        let units = UnitSystem::named(&units_name).ok_or(SceneError::Unsupported {
+            key: "rock.keyword_units",
+            value: units_name,
+            reason: "a deck needs its unit system: kg-m-s, g-cm-us, ton-mm-s or kg-mm-ms",
+        })?;
+        if self.rock.hjc != HjcParameters::default() {
+            return Err(SceneError::Unsupported {
+                key: "rock.keyword_file",
+                value: file,
+                reason: "give the rock's parameters in [rock.hjc] or in the deck, not both",
+            });
+        }
+        self.rock.hjc = read_hjc(deck, units).map_err(|e| SceneError::Keyword {
+            file,
+            line: e.line,
+            message: e.message,
+        })?;
+        self.rock.deck_read = true;
+        Ok(self)
     }
 }

@@ -21,7 +21,7 @@ mod io;
 mod units;
 
 use clap::{Parser, Subcommand};
-use commands::{eos, material_point, nozzle, run, scene, verify};
+use commands::{eos, keyword, material_point, nozzle, run, scene, verify};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -54,6 +54,17 @@ enum Command {
     Nozzle(nozzle::NozzleArgs),
     /// Fluid properties at (T, p): one state, or every row of a CSV with columns T_K,p_Pa.
     Eos(eos::EosArgs),
+    /// LS-DYNA keyword decks: `keyword export SCENE` writes the scene's rock as *MAT_111.
+    Keyword {
+        #[command(subcommand)]
+        command: KeywordCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum KeywordCommand {
+    /// Write the scene's rock (HJC) as a *MAT_JOHNSON_HOLMQUIST_CONCRETE card.
+    Export(keyword::ExportArgs),
 }
 
 #[derive(Subcommand)]
@@ -84,6 +95,9 @@ fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Nozzle(args) => nozzle::run(args),
         Command::Eos(args) => eos::run(args),
+        Command::Keyword {
+            command: KeywordCommand::Export(args),
+        } => keyword::export(args),
     };
     match outcome {
         Ok(all_passed) => ExitCode::from(if all_passed { 0 } else { 1 }),

@@ -1,6 +1,7 @@
 //! One module per `rockjet` command: its clap arguments and its `run`.
 
 pub mod eos;
+pub mod keyword;
 pub mod material_point;
 pub mod nozzle;
 pub mod run;

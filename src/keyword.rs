@@ -1,16 +1,25 @@
-//! LS-DYNA keyword decks for the rock: *MAT_JOHNSON_HOLMQUIST_CONCRETE (*MAT_111, also spelled
-//! *MAT_HOLMQUIST_JOHNSON_COOK) read into [`HjcParameters`] and written back.
+//! LS-DYNA keyword decks for material parameters, read into the library's SI parameter sets
+//! and written back: *MAT_JOHNSON_HOLMQUIST_CONCRETE (*MAT_111, also spelled
+//! *MAT_HOLMQUIST_JOHNSON_COOK) for the rock; *MAT_PLASTIC_KINEMATIC (*MAT_003) and
+//! *MAT_JOHNSON_COOK (*MAT_015) for the Taylor bar's metals.
 //!
-//! Source: LS-DYNA Keyword User's Manual, Vol. II (Material Models), *MAT_111: three cards,
-//! (MID RO G A B C N FC), (T EPS0 EFMIN SFMAX PC UC PL UL), (D1 D2 K1 K2 K3 FS). A card is eight
-//! fields of ten characters, or comma-separated (free format); `$` starts a comment line; a
-//! keyword with `_TITLE` is followed by one title line. LS-DYNA has no units of its own: a deck
-//! is written in one consistent system, which the reader is told ([`UnitSystem`]); the values are
-//! converted to SI. MID and FS (the failure type, which rockjet's HJC does not use) are read and
-//! checked but not kept. Every other keyword, a missing card, a blank or non-numeric field, and
-//! a field past a card's end are errors that name the line.
+//! Source: LS-DYNA Keyword User's Manual, Vol. II (Material Models), each keyword's cards:
+//! - *MAT_111: (MID RO G A B C N FC), (T EPS0 EFMIN SFMAX PC UC PL UL), (D1 D2 K1 K2 K3 FS);
+//! - *MAT_003: (MID RO E PR SIGY ETAN BETA), (SRC SRP FS VP); ETAN is the tangent modulus, the
+//!   library's hardening modulus is H = E ETAN / (E - ETAN); the rate terms (SRC, SRP) and the
+//!   kinematic mix BETA must be 0 (isotropic, rate-free: what the library's bilinear J2 is);
+//! - *MAT_015: (MID RO G E PR DTF VP RATEOP), (A B N C M TM TR EPSO), (CP PC SPALL IT D1 D2 D3
+//!   D4), (D5 C2/P EROD EFMIN NUMINT); the library keeps RO E PR A B N C M EPSO (its Johnson-Cook
+//!   is isothermal and has no failure model).
+//!
+//! A card is eight fields of ten characters, or comma-separated (free format); `$` starts a
+//! comment line; a keyword with `_TITLE` is followed by one title line. LS-DYNA has no units of
+//! its own: a deck is written in one consistent system, which the reader is told
+//! ([`UnitSystem`]); the values are converted to SI. Another keyword, a missing card, a blank or
+//! non-numeric field, and a field past a card's end are errors that name the line.
 
 use crate::material::hjc::HjcParameters;
+use crate::material::plasticity::{BilinearParameters, JohnsonCookParameters};
 
 /// A consistent unit system of LS-DYNA decks (mass-length-time).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,6 +65,17 @@ impl UnitSystem {
             UnitSystem::KgMmMs => [1e9, 1e9, 1e3],
         }
     }
+
+    /// SI value of one of this system's units of `kind`.
+    fn scale(self, kind: Kind) -> f64 {
+        let [density, pressure, rate] = self.scales();
+        match kind {
+            Kind::Density => density,
+            Kind::Pressure => pressure,
+            Kind::Rate => rate,
+            Kind::Id | Kind::Number => 1.0,
+        }
+    }
 }
 
 /// What a field measures.
@@ -68,38 +88,110 @@ enum Kind {
     Number,
 }
 
-/// The *MAT_111 fields in card order, eight to a card, with what each measures.
-const MAT_111: [(&str, Kind); 22] = [
-    ("MID", Kind::Id),
-    ("RO", Kind::Density),
-    ("G", Kind::Pressure),
-    ("A", Kind::Number),
-    ("B", Kind::Number),
-    ("C", Kind::Number),
-    ("N", Kind::Number),
-    ("FC", Kind::Pressure),
-    ("T", Kind::Pressure),
-    ("EPS0", Kind::Rate),
-    ("EFMIN", Kind::Number),
-    ("SFMAX", Kind::Number),
-    ("PC", Kind::Pressure),
-    ("UC", Kind::Number),
-    ("PL", Kind::Pressure),
-    ("UL", Kind::Number),
-    ("D1", Kind::Number),
-    ("D2", Kind::Number),
-    ("K1", Kind::Pressure),
-    ("K2", Kind::Pressure),
-    ("K3", Kind::Pressure),
-    ("FS", Kind::Number),
-];
+/// One keyword: its names and its cards' fields in order, with what each measures.
+struct Layout {
+    names: &'static [&'static str],
+    cards: &'static [&'static [(&'static str, Kind)]],
+}
 
-/// The keyword's names.
-const NAMES: [&str; 3] = [
-    "*MAT_JOHNSON_HOLMQUIST_CONCRETE",
-    "*MAT_HOLMQUIST_JOHNSON_COOK",
-    "*MAT_111",
-];
+use Kind::{Density as Rho, Id, Number as No, Pressure as Pa, Rate};
+
+const MAT_111: Layout = Layout {
+    names: &[
+        "*MAT_JOHNSON_HOLMQUIST_CONCRETE",
+        "*MAT_HOLMQUIST_JOHNSON_COOK",
+        "*MAT_111",
+    ],
+    cards: &[
+        &[
+            ("MID", Id),
+            ("RO", Rho),
+            ("G", Pa),
+            ("A", No),
+            ("B", No),
+            ("C", No),
+            ("N", No),
+            ("FC", Pa),
+        ],
+        &[
+            ("T", Pa),
+            ("EPS0", Rate),
+            ("EFMIN", No),
+            ("SFMAX", No),
+            ("PC", Pa),
+            ("UC", No),
+            ("PL", Pa),
+            ("UL", No),
+        ],
+        &[
+            ("D1", No),
+            ("D2", No),
+            ("K1", Pa),
+            ("K2", Pa),
+            ("K3", Pa),
+            ("FS", No),
+        ],
+    ],
+};
+
+const MAT_003: Layout = Layout {
+    names: &["*MAT_PLASTIC_KINEMATIC", "*MAT_003"],
+    cards: &[
+        &[
+            ("MID", Id),
+            ("RO", Rho),
+            ("E", Pa),
+            ("PR", No),
+            ("SIGY", Pa),
+            ("ETAN", Pa),
+            ("BETA", No),
+        ],
+        &[("SRC", Rate), ("SRP", No), ("FS", No), ("VP", No)],
+    ],
+};
+
+const MAT_015: Layout = Layout {
+    names: &["*MAT_JOHNSON_COOK", "*MAT_015"],
+    cards: &[
+        &[
+            ("MID", Id),
+            ("RO", Rho),
+            ("G", Pa),
+            ("E", Pa),
+            ("PR", No),
+            ("DTF", No),
+            ("VP", No),
+            ("RATEOP", No),
+        ],
+        &[
+            ("A", Pa),
+            ("B", Pa),
+            ("N", No),
+            ("C", No),
+            ("M", No),
+            ("TM", No),
+            ("TR", No),
+            ("EPSO", Rate),
+        ],
+        &[
+            ("CP", No),
+            ("PC", Pa),
+            ("SPALL", No),
+            ("IT", No),
+            ("D1", No),
+            ("D2", No),
+            ("D3", No),
+            ("D4", No),
+        ],
+        &[
+            ("D5", No),
+            ("C2/P", No),
+            ("EROD", No),
+            ("EFMIN", No),
+            ("NUMINT", No),
+        ],
+    ],
+};
 
 /// Keywords a deck may carry around its material without meaning anything to it.
 const FRAME: [&str; 2] = ["*KEYWORD", "*END"];
@@ -130,8 +222,8 @@ fn fields(line: &str) -> Vec<&str> {
     }
 }
 
-/// Reads the deck's one *MAT_111 into SI parameters.
-pub fn read_hjc(text: &str, units: UnitSystem) -> Result<HjcParameters, KeywordError> {
+/// The SI field values of the deck's one `layout` keyword, in card order.
+fn read_one(text: &str, units: UnitSystem, layout: &Layout) -> Result<Vec<f64>, KeywordError> {
     let at = |line: usize, message: String| KeywordError { line, message };
     let lines: Vec<(usize, &str)> = text
         .lines()
@@ -158,26 +250,26 @@ pub fn read_hjc(text: &str, units: UnitSystem) -> Result<HjcParameters, KeywordE
             Some(base) => (base.to_string(), true),
             None => (keyword.clone(), false),
         };
-        if !NAMES.contains(&base.as_str()) {
+        if !layout.names.contains(&base.as_str()) {
             return Err(at(
                 number,
                 format!(
-                    "{keyword} is not supported (rockjet reads {} for the rock)",
-                    NAMES[0]
+                    "{keyword} is not supported here (expected {})",
+                    layout.names[0]
                 ),
             ));
         }
         if values.is_some() {
             return Err(at(
                 number,
-                format!("a second {keyword}: the deck must hold one rock"),
+                format!("a second {keyword}: the deck must hold one"),
             ));
         }
         if titled {
             k += 1;
         }
-        let mut read = Vec::with_capacity(MAT_111.len());
-        for card in MAT_111.chunks(8) {
+        let mut read = Vec::new();
+        for card in layout.cards {
             let Some(&(card_line, text)) = lines.get(k).filter(|(_, l)| !l.starts_with('*')) else {
                 // At the end of the deck: the last line read.
                 let line = lines.get(k).map_or(lines[k - 1].0, |l| l.0);
@@ -211,32 +303,153 @@ pub fn read_hjc(text: &str, units: UnitSystem) -> Result<HjcParameters, KeywordE
                         format!("{keyword}: field {name} = {value} is not finite"),
                     ));
                 }
-                let [density, pressure, rate] = units.scales();
-                read.push(match kind {
-                    Kind::Density => value * density,
-                    Kind::Pressure => value * pressure,
-                    Kind::Rate => value * rate,
-                    Kind::Id | Kind::Number => value,
-                });
+                read.push(value * units.scale(kind));
             }
         }
         values = Some(read);
     }
-    let v = values.ok_or_else(|| {
+    values.ok_or_else(|| {
         at(
             lines.last().map_or(1, |l| l.0),
-            format!("no {} in the deck", NAMES[0]),
+            format!("no {} in the deck", layout.names[0]),
         )
-    })?;
+    })
+}
+
+/// `si` (card order, SI) as a `layout` deck in `units`, fixed-width cards.
+fn write_one(layout: &Layout, si: &[f64], units: UnitSystem, what: &str) -> String {
+    let mut out = format!(
+        "*KEYWORD\n$ rockjet: {what} in {} units\n{}\n",
+        units.name(),
+        layout.names[0]
+    );
+    let mut values = si.iter();
+    for card in layout.cards {
+        let names: String = card.iter().map(|(n, _)| format!("{n:>10}")).collect();
+        out.push_str(&format!("${}\n", &names[1..]));
+        for (&(_, kind), &x) in card.iter().zip(&mut values) {
+            match kind {
+                Kind::Id => out.push_str(&format!("{:>10}", x as u64)),
+                _ => out.push_str(&format_field(x / units.scale(kind))),
+            }
+        }
+        out.push('\n');
+    }
+    out.push_str("*END\n");
+    out
+}
+
+/// Reads the deck's one *MAT_111 into SI parameters.
+pub fn read_hjc(text: &str, units: UnitSystem) -> Result<HjcParameters, KeywordError> {
+    let v = read_one(text, units, &MAT_111)?;
     // Without MID (first) and FS (last): the library's card order.
     let mut cards = [0.0; 20];
     cards.copy_from_slice(&v[1..21]);
     Ok(HjcParameters::from_mat111_cards(cards))
 }
 
+/// An error at the keyword's line about one field's value.
+fn unsupported(text: &str, keyword: &str, message: String) -> KeywordError {
+    let line = text
+        .lines()
+        .position(|l| l.trim_start().to_uppercase().starts_with(keyword))
+        .map_or(1, |k| k + 1);
+    KeywordError { line, message }
+}
+
+/// Reads the deck's one *MAT_PLASTIC_KINEMATIC into bilinear J2 parameters (isotropic, rate-free:
+/// BETA = 1, SRC = SRP = 0; H = E ETAN / (E - ETAN)).
+pub fn read_bilinear(text: &str, units: UnitSystem) -> Result<BilinearParameters, KeywordError> {
+    let v = read_one(text, units, &MAT_003)?;
+    let (e, etan, beta, src, srp) = (v[2], v[5], v[6], v[7], v[8]);
+    let refuse = |message: String| Err(unsupported(text, "*MAT_", message));
+    if beta != 1.0 {
+        return refuse(format!(
+            "BETA = {beta}: rockjet's bilinear J2 hardens isotropically (BETA = 1)"
+        ));
+    }
+    if src != 0.0 || srp != 0.0 {
+        return refuse(format!(
+            "SRC = {src}, SRP = {srp}: rockjet's bilinear J2 has no rate term (0, 0)"
+        ));
+    }
+    if !(0.0..e).contains(&etan) {
+        return refuse(format!("ETAN = {etan} Pa must lie in [0, E = {e} Pa)"));
+    }
+    Ok(BilinearParameters {
+        density_kg_m3: v[1],
+        youngs_modulus_pa: e,
+        poisson_ratio: v[3],
+        yield_stress_pa: v[4],
+        hardening_modulus_pa: e * etan / (e - etan),
+    })
+}
+
+/// Reads the deck's one *MAT_JOHNSON_COOK into Johnson-Cook parameters (E and PR given: G, the
+/// thermal and the failure fields are read and not kept).
+pub fn read_johnson_cook(
+    text: &str,
+    units: UnitSystem,
+) -> Result<JohnsonCookParameters, KeywordError> {
+    let v = read_one(text, units, &MAT_015)?;
+    Ok(JohnsonCookParameters {
+        density_kg_m3: v[1],
+        youngs_modulus_pa: v[3],
+        poisson_ratio: v[4],
+        a_pa: v[8],
+        b_pa: v[9],
+        n: v[10],
+        c: v[11],
+        m: v[12],
+        reference_strain_rate_per_s: v[15],
+    })
+}
+
+/// `p` as a *MAT_PLASTIC_KINEMATIC deck (ETAN = E H / (E + H), BETA = 1) in `units`.
+pub fn write_bilinear(p: &BilinearParameters, units: UnitSystem, mid: u32) -> String {
+    let (e, h) = (p.youngs_modulus_pa, p.hardening_modulus_pa);
+    let si = [
+        f64::from(mid),
+        p.density_kg_m3,
+        e,
+        p.poisson_ratio,
+        p.yield_stress_pa,
+        e * h / (e + h),
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ];
+    write_one(&MAT_003, &si, units, "bilinear J2 metal")
+}
+
+/// `p` as a *MAT_JOHNSON_COOK deck in `units` (G from E and PR; the unused fields 0).
+pub fn write_johnson_cook(p: &JohnsonCookParameters, units: UnitSystem, mid: u32) -> String {
+    let g = p.youngs_modulus_pa / (2.0 * (1.0 + p.poisson_ratio));
+    let mut si = vec![0.0; 29];
+    si[..5].copy_from_slice(&[
+        f64::from(mid),
+        p.density_kg_m3,
+        g,
+        p.youngs_modulus_pa,
+        p.poisson_ratio,
+    ]);
+    si[8..16].copy_from_slice(&[
+        p.a_pa,
+        p.b_pa,
+        p.n,
+        p.c,
+        p.m,
+        0.0,
+        0.0,
+        p.reference_strain_rate_per_s,
+    ]);
+    write_one(&MAT_015, &si, units, "Johnson-Cook metal")
+}
+
 /// `p` as a *MAT_111 deck in `units`, fixed-width cards, material id `mid`.
 pub fn write_hjc(p: &HjcParameters, units: UnitSystem, mid: u32) -> String {
-    let [density, pressure, rate] = units.scales();
     let si = [
         f64::from(mid),
         p.density_kg_m3,
@@ -261,47 +474,34 @@ pub fn write_hjc(p: &HjcParameters, units: UnitSystem, mid: u32) -> String {
         p.k3_pa,
         0.0,
     ];
-    let mut out = format!(
-        "*KEYWORD\n$ rockjet: the rock's HJC parameters in {} units\n{}\n",
-        units.name(),
-        NAMES[0]
-    );
-    for (card, values) in MAT_111.chunks(8).zip(si.chunks(8)) {
-        let names: String = card.iter().map(|(n, _)| format!("{n:>10}")).collect();
-        out.push_str(&format!("${}\n", &names[1..]));
-        for (&(_, kind), &x) in card.iter().zip(values) {
-            if let Kind::Id = kind {
-                out.push_str(&format!("{mid:>10}"));
-                continue;
-            }
-            let x = match kind {
-                Kind::Density => x / density,
-                Kind::Pressure => x / pressure,
-                Kind::Rate => x / rate,
-                Kind::Id | Kind::Number => x,
-            };
-            out.push_str(&format_field(x));
-        }
-        out.push('\n');
-    }
-    out.push_str("*END\n");
-    out
+    write_one(&MAT_111, &si, units, "the rock's HJC parameters")
 }
 
 /// `x` in a ten-character field: the shortest decimal or E form that reads back within 1e-12
 /// of it (so a value carried through another unit system's rounding prints clean again), the
-/// most exact of those as long; right-aligned.
+/// most exact of those as long; when none is that close, the most exact form that fits (the
+/// shorter of equals, so that writing what was read gives the same card). Right-aligned.
 fn format_field(x: f64) -> String {
-    let candidates = (0..=15usize).flat_map(|p| [format!("{x:.p$}"), format!("{x:.p$e}")]);
-    let best = candidates
+    let fitting: Vec<(usize, f64, String)> = (0..=15usize)
+        .flat_map(|p| [format!("{x:.p$}"), format!("{x:.p$e}")])
         .filter(|c| c.len() <= 10)
         .filter_map(|c| {
             let back: f64 = c.parse().ok()?;
             let error = (back - x).abs() / x.abs().max(f64::MIN_POSITIVE);
-            (error <= 1e-12).then_some((c.len(), error, c))
+            Some((c.len(), error, c))
         })
+        .collect();
+    let close = fitting
+        .iter()
+        .filter(|c| c.1 <= 1e-12)
         .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let text = best.map_or_else(|| format!("{x:.3e}"), |(_, _, c)| c);
+    let text = close
+        .or_else(|| {
+            fitting
+                .iter()
+                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        })
+        .map_or_else(|| format!("{x:.3e}"), |c| c.2.clone());
     format!("{text:>10}")
 }
 
@@ -394,6 +594,38 @@ $       D1        D2        K1        K2        K3        FS
             read_hjc(&write_hjc(&seed, UnitSystem::KgMS, 1), UnitSystem::KgMS).unwrap(),
             seed
         );
+    }
+
+    #[test]
+    fn the_metals_round_trip_and_the_kinematic_or_rate_forms_are_refused() {
+        let copper = BilinearParameters::default();
+        for (units, _) in UnitSystem::ALL {
+            let deck = write_bilinear(&copper, units, 2);
+            let back = read_bilinear(&deck, units).unwrap();
+            assert_eq!(write_bilinear(&back, units, 2), deck, "{}", units.name());
+            // ETAN keeps 6-7 significant digits in its ten characters (fewer with a two-digit
+            // exponent); H = E ETAN / (E - ETAN) inherits that.
+            assert!((back.hardening_modulus_pa / copper.hardening_modulus_pa - 1.0).abs() < 1e-5);
+        }
+        let jc = JohnsonCookParameters::default();
+        let deck = write_johnson_cook(&jc, UnitSystem::KgMS, 3);
+        assert_eq!(read_johnson_cook(&deck, UnitSystem::KgMS).unwrap(), jc);
+        // The Taylor copper as a user would type it: E = 117 GPa, ETAN = E H / (E + H).
+        let typed =
+            "*MAT_PLASTIC_KINEMATIC\n1, 8.93e-9, 117000, 0.35, 400, 99.91462, 1.0\n0, 0, 0, 0\n";
+        let read = read_bilinear(typed, UnitSystem::TonMmS).unwrap();
+        assert!(
+            (read.hardening_modulus_pa / 100e6 - 1.0).abs() < 1e-5,
+            "{read:?}"
+        );
+        let kinematic = typed.replace(", 1.0\n", ", 0.0\n");
+        let e = read_bilinear(&kinematic, UnitSystem::TonMmS).unwrap_err();
+        assert!(e.line == 1 && e.message.contains("BETA"), "{e}");
+        let rate = typed.replace("0, 0, 0, 0", "40, 5, 0, 0");
+        assert!(read_bilinear(&rate, UnitSystem::TonMmS)
+            .unwrap_err()
+            .message
+            .contains("SRC"));
     }
 
     #[test]

@@ -244,3 +244,83 @@ fn bad_input_exits_2_naming_the_flag() {
     }
     assert!(!out.exists(), "nothing written on bad input");
 }
+
+#[test]
+fn a_keyword_deck_gives_the_same_curve_as_the_defaults_and_a_bad_card_exits_2_naming_its_line() {
+    let dir = scratch("mp-keyword");
+    let curve = |extra: &[&str], name: &str| {
+        let out_path = dir.join(name);
+        let mut args = vec![
+            "material-point",
+            "--material",
+            "bilinear",
+            "--path",
+            "uniaxial-strain",
+            "--strain-max",
+            "0.02",
+            "--steps",
+            "20",
+            "--output",
+            out_path.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let out = rockjet().args(&args).output().unwrap();
+        (
+            out.status.code(),
+            std::fs::read_to_string(&out_path).ok(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    // The Taylor bar copper (the bilinear defaults): ETAN = E H / (E + H) = 99.91462 MPa.
+    let deck = dir.join("copper.k");
+    std::fs::write(&deck, "*KEYWORD\n*MAT_PLASTIC_KINEMATIC\n1, 8.93e-9, 117000, 0.35, 400, 99.914602903501, 1.0\n0, 0, 0, 0\n*END\n").unwrap();
+    let defaults = curve(&[], "defaults.csv");
+    let from_deck = curve(
+        &[
+            "--keyword-file",
+            deck.to_str().unwrap(),
+            "--keyword-units",
+            "ton-mm-s",
+        ],
+        "deck.csv",
+    );
+    assert_eq!(defaults.0, Some(0), "{}", defaults.2);
+    assert_eq!(from_deck.0, Some(0), "{}", from_deck.2);
+    // Equal to the last printed digit: the deck's ETAN carries 14 significant digits.
+    let stresses = |csv: &str| -> Vec<f64> {
+        csv.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(4).unwrap().parse().unwrap())
+            .collect()
+    };
+    let (a, b) = (
+        stresses(&defaults.1.unwrap()),
+        stresses(&from_deck.1.unwrap()),
+    );
+    assert!(
+        a.iter()
+            .zip(&b)
+            .all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(1.0)),
+        "{a:?} vs {b:?}"
+    );
+    std::fs::write(
+        &deck,
+        "*MAT_PLASTIC_KINEMATIC\n1, 8.93e-9, 117000, 0.35, 400, 99.9, 1.0\n0, 0, zero, 0\n",
+    )
+    .unwrap();
+    let bad = curve(
+        &[
+            "--keyword-file",
+            deck.to_str().unwrap(),
+            "--keyword-units",
+            "ton-mm-s",
+        ],
+        "bad.csv",
+    );
+    assert_eq!(bad.0, Some(2));
+    assert!(
+        bad.2.contains("line 3") && bad.2.contains("FS"),
+        "{}",
+        bad.2
+    );
+}

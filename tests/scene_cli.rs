@@ -150,7 +150,11 @@ fn a_rock_deck_in_one_unit_system_exports_to_another_and_reads_back_the_same_roc
     let out = rockjet(&["scene", "check", from_mpa.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0));
     // A malformed card: exit 2 naming the deck, its line and the field.
-    let broken = with_deck("deck-broken", &in_mpa.replace("      0.79", "     0.7x9"), "ton-mm-s");
+    let broken = with_deck(
+        "deck-broken",
+        &in_mpa.replace("      0.79", "     0.7x9"),
+        "ton-mm-s",
+    );
     let out = rockjet(&[
         "run",
         broken.to_str().unwrap(),

@@ -4,10 +4,9 @@
 use crate::io::write_csv;
 use crate::UsageError;
 use clap::ValueEnum;
-use rockjet::material::hjc::{Hjc, HjcParameters};
-use rockjet::material::plasticity::{
-    BilinearJ2, BilinearParameters, JohnsonCook, JohnsonCookParameters,
-};
+use rockjet::keyword::{read_bilinear, read_hjc, read_johnson_cook, KeywordError, UnitSystem};
+use rockjet::material::hjc::Hjc;
+use rockjet::material::plasticity::{BilinearJ2, JohnsonCook};
 use rockjet::material::point::{run_material_point, PointError, PointPath, PointProgram, PointRow};
 use rockjet::material::solid::SolidMaterial;
 use serde::de::DeserializeOwned;
@@ -23,8 +22,15 @@ pub struct MaterialPointArgs {
     material: MaterialKind,
     /// TOML file with parameters (SI, field names as in the library); fields left out keep
     /// their defaults, unknown keys are refused.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "keyword_file")]
     params: Option<PathBuf>,
+    /// LS-DYNA deck with the material's card instead: *MAT_JOHNSON_HOLMQUIST_CONCRETE (hjc),
+    /// *MAT_PLASTIC_KINEMATIC (bilinear) or *MAT_JOHNSON_COOK (johnson-cook).
+    #[arg(long, value_name = "FILE", requires = "keyword_units")]
+    keyword_file: Option<PathBuf>,
+    /// The deck's unit system: kg-m-s, g-cm-us, ton-mm-s or kg-mm-ms.
+    #[arg(long, value_name = "UNITS", requires = "keyword_file")]
+    keyword_units: Option<String>,
     /// Strain path; `triaxial` confines hydrostatically, then compresses axially at constant
     /// lateral stress.
     #[arg(long, value_enum)]
@@ -70,6 +76,8 @@ pub fn run(args: MaterialPointArgs) -> anyhow::Result<bool> {
     let MaterialPointArgs {
         material,
         params,
+        keyword_file,
+        keyword_units,
         path,
         strain_max,
         steps,
@@ -97,18 +105,21 @@ pub fn run(args: MaterialPointArgs) -> anyhow::Result<bool> {
         unload,
         strain_rate_per_s: strain_rate,
     };
-    let params = params.as_deref();
+    let source = match (&keyword_file, &keyword_units) {
+        (Some(file), Some(units)) => Source::Deck(read_deck(file, units)?),
+        _ => Source::Toml(params.as_deref()),
+    };
     let rows = match material {
         MaterialKind::Hjc => drive(
-            &Hjc::new(read_params::<HjcParameters>(params)?).map_err(bad_params)?,
+            &Hjc::new(source.read(read_hjc)?).map_err(bad_params)?,
             &program,
         )?,
         MaterialKind::Bilinear => drive(
-            &BilinearJ2::new(read_params::<BilinearParameters>(params)?).map_err(bad_params)?,
+            &BilinearJ2::new(source.read(read_bilinear)?).map_err(bad_params)?,
             &program,
         )?,
         MaterialKind::JohnsonCook => drive(
-            &JohnsonCook::new(read_params::<JohnsonCookParameters>(params)?).map_err(bad_params)?,
+            &JohnsonCook::new(source.read(read_johnson_cook)?).map_err(bad_params)?,
             &program,
         )?,
     };
@@ -116,6 +127,46 @@ pub fn run(args: MaterialPointArgs) -> anyhow::Result<bool> {
         .map_err(|e| UsageError(format!("cannot write --output {}: {e}", output.display())))?;
     say!("wrote {} rows to {}", rows.len(), output.display())?;
     Ok(true)
+}
+
+/// Where the parameters come from: a TOML file (or the defaults), or a keyword deck (its text,
+/// units and path).
+enum Source<'a> {
+    Toml(Option<&'a Path>),
+    Deck((String, UnitSystem, &'a Path)),
+}
+
+impl Source<'_> {
+    /// The parameters, with `from_deck` reading a deck's card.
+    fn read<P: DeserializeOwned + Default>(
+        &self,
+        from_deck: fn(&str, UnitSystem) -> Result<P, KeywordError>,
+    ) -> Result<P, UsageError> {
+        match self {
+            Source::Toml(path) => read_params(*path),
+            Source::Deck((text, units, path)) => from_deck(text, *units)
+                .map_err(|e| UsageError(format!("--keyword-file {}: {e}", path.display()))),
+        }
+    }
+}
+
+/// A deck's text and its unit system.
+fn read_deck<'a>(
+    path: &'a Path,
+    units: &str,
+) -> Result<(String, UnitSystem, &'a Path), UsageError> {
+    let units = UnitSystem::named(units).ok_or_else(|| {
+        UsageError(format!(
+            "--keyword-units {units}: expected kg-m-s, g-cm-us, ton-mm-s or kg-mm-ms"
+        ))
+    })?;
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        UsageError(format!(
+            "cannot read --keyword-file {}: {e}",
+            path.display()
+        ))
+    })?;
+    Ok((text, units, path))
 }
 
 /// The parameters in `path` (TOML), or the defaults without one.

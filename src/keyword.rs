@@ -1,7 +1,8 @@
 //! LS-DYNA keyword decks for material parameters, read into the library's SI parameter sets
 //! and written back: *MAT_JOHNSON_HOLMQUIST_CONCRETE (*MAT_111, also spelled
 //! *MAT_HOLMQUIST_JOHNSON_COOK) for the rock; *MAT_PLASTIC_KINEMATIC (*MAT_003) and
-//! *MAT_JOHNSON_COOK (*MAT_015) for the Taylor bar's metals.
+//! *MAT_JOHNSON_COOK (*MAT_015) for the Taylor bar's metals; *MAT_NULL (*MAT_009) with
+//! *EOS_GRUNEISEN (*EOS_004) for the jet fluid.
 //!
 //! Source: LS-DYNA Keyword User's Manual, Vol. II (Material Models), each keyword's cards:
 //! - *MAT_111: (MID RO G A B C N FC), (T EPS0 EFMIN SFMAX PC UC PL UL), (D1 D2 K1 K2 K3 FS);
@@ -10,14 +11,21 @@
 //!   kinematic mix BETA must be 0 (isotropic, rate-free: what the library's bilinear J2 is);
 //! - *MAT_015: (MID RO G E PR DTF VP RATEOP), (A B N C M TM TR EPSO), (CP PC SPALL IT D1 D2 D3
 //!   D4), (D5 C2/P EROD EFMIN NUMINT); the library keeps RO E PR A B N C M EPSO (its Johnson-Cook
-//!   is isothermal and has no failure model).
+//!   is isothermal and has no failure model);
+//! - *MAT_NULL: (MID RO PC MU TEROD CEROD YM PR), of which the jet keeps RO;
+//! - *EOS_GRUNEISEN: (EOSID C S1 S2 S3 GAMAO A E0), (V0); E0 = 0 and V0 = 1 (the jet enters at
+//!   the reference state).
 //!
 //! A card is eight fields of ten characters, or comma-separated (free format); `$` starts a
 //! comment line; a keyword with `_TITLE` is followed by one title line. LS-DYNA has no units of
 //! its own: a deck is written in one consistent system, which the reader is told
-//! ([`UnitSystem`]); the values are converted to SI. Another keyword, a missing card, a blank or
-//! non-numeric field, and a field past a card's end are errors that name the line.
+//! ([`UnitSystem`]); the values are converted to SI. A deck may hold several of these materials
+//! (the export writes the rock and the jet into one); each reader takes its own and skips the
+//! others'. Any other keyword, a missing card, a non-numeric field, a blank one that has no
+//! default, and a field past a card's end are errors that name the line. Blank lines are skipped,
+//! so a card left wholly blank is written as a single comma.
 
+use crate::eos::gruneisen::GruneisenParameters;
 use crate::material::hjc::HjcParameters;
 use crate::material::plasticity::{BilinearParameters, JohnsonCookParameters};
 
@@ -73,6 +81,8 @@ impl UnitSystem {
             Kind::Density => density,
             Kind::Pressure => pressure,
             Kind::Rate => rate,
+            // Length per time: the pressure over the density is a speed squared.
+            Kind::Velocity => (pressure / density).sqrt(),
             Kind::Id | Kind::Number => 1.0,
         }
     }
@@ -85,6 +95,7 @@ enum Kind {
     Density,
     Pressure,
     Rate,
+    Velocity,
     Number,
 }
 
@@ -92,9 +103,11 @@ enum Kind {
 struct Layout {
     names: &'static [&'static str],
     cards: &'static [&'static [(&'static str, Kind)]],
+    /// Fields that may be left blank, with the value a blank means (LS-DYNA's default).
+    optional: &'static [(&'static str, f64)],
 }
 
-use Kind::{Density as Rho, Id, Number as No, Pressure as Pa, Rate};
+use Kind::{Density as Rho, Id, Number as No, Pressure as Pa, Rate, Velocity as Speed};
 
 const MAT_111: Layout = Layout {
     names: &[
@@ -132,6 +145,7 @@ const MAT_111: Layout = Layout {
             ("FS", No),
         ],
     ],
+    optional: &[("FS", 0.0)],
 };
 
 const MAT_003: Layout = Layout {
@@ -148,6 +162,7 @@ const MAT_003: Layout = Layout {
         ],
         &[("SRC", Rate), ("SRP", No), ("FS", No), ("VP", No)],
     ],
+    optional: &[("SRC", 0.0), ("SRP", 0.0), ("FS", 0.0), ("VP", 0.0)],
 };
 
 const MAT_015: Layout = Layout {
@@ -191,7 +206,77 @@ const MAT_015: Layout = Layout {
             ("NUMINT", No),
         ],
     ],
+    optional: &[
+        ("DTF", 0.0),
+        ("VP", 0.0),
+        ("RATEOP", 0.0),
+        ("TM", 0.0),
+        ("TR", 0.0),
+        ("CP", 0.0),
+        ("PC", 0.0),
+        ("SPALL", 0.0),
+        ("IT", 0.0),
+        ("D1", 0.0),
+        ("D2", 0.0),
+        ("D3", 0.0),
+        ("D4", 0.0),
+        ("D5", 0.0),
+        ("C2/P", 0.0),
+        ("EROD", 0.0),
+        ("EFMIN", 0.0),
+        ("NUMINT", 0.0),
+    ],
 };
+
+const MAT_NULL: Layout = Layout {
+    names: &["*MAT_NULL", "*MAT_009"],
+    cards: &[&[
+        ("MID", Id),
+        ("RO", Rho),
+        ("PC", Pa),
+        ("MU", No),
+        ("TEROD", No),
+        ("CEROD", No),
+        ("YM", Pa),
+        ("PR", No),
+    ]],
+    optional: &[
+        ("PC", 0.0),
+        ("MU", 0.0),
+        ("TEROD", 0.0),
+        ("CEROD", 0.0),
+        ("YM", 0.0),
+        ("PR", 0.0),
+    ],
+};
+
+const EOS_GRUNEISEN: Layout = Layout {
+    names: &["*EOS_GRUNEISEN", "*EOS_004"],
+    cards: &[
+        &[
+            ("EOSID", Id),
+            ("C", Speed),
+            ("S1", No),
+            ("S2", No),
+            ("S3", No),
+            ("GAMAO", No),
+            ("A", No),
+            ("E0", Pa),
+        ],
+        &[("V0", No)],
+    ],
+    optional: &[
+        ("S2", 0.0),
+        ("S3", 0.0),
+        ("A", 0.0),
+        ("E0", 0.0),
+        ("V0", 1.0),
+    ],
+};
+
+/// Every keyword this module reads: a deck may hold several materials, and each reader skips
+/// the others'.
+const KNOWN: [&Layout; 5] = [&MAT_111, &MAT_003, &MAT_015, &MAT_NULL, &EOS_GRUNEISEN];
 
 /// Keywords a deck may carry around its material without meaning anything to it.
 const FRAME: [&str; 2] = ["*KEYWORD", "*END"];
@@ -224,6 +309,17 @@ fn fields(line: &str) -> Vec<&str> {
 
 /// The SI field values of the deck's one `layout` keyword, in card order.
 fn read_one(text: &str, units: UnitSystem, layout: &Layout) -> Result<Vec<f64>, KeywordError> {
+    let mut all = read_deck(text, units, &[layout])?;
+    Ok(all.remove(0))
+}
+
+/// The SI field values of each of `layouts` (one keyword each, all present; no other keyword),
+/// in card order.
+fn read_deck(
+    text: &str,
+    units: UnitSystem,
+    layouts: &[&Layout],
+) -> Result<Vec<Vec<f64>>, KeywordError> {
     let at = |line: usize, message: String| KeywordError { line, message };
     let lines: Vec<(usize, &str)> = text
         .lines()
@@ -231,7 +327,7 @@ fn read_one(text: &str, units: UnitSystem, layout: &Layout) -> Result<Vec<f64>, 
         .map(|(k, l)| (k + 1, l.trim_end()))
         .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('$'))
         .collect();
-    let mut values: Option<Vec<f64>> = None;
+    let mut values: Vec<Option<Vec<f64>>> = vec![None; layouts.len()];
     let mut k = 0;
     while k < lines.len() {
         let (number, line) = lines[k];
@@ -250,16 +346,27 @@ fn read_one(text: &str, units: UnitSystem, layout: &Layout) -> Result<Vec<f64>, 
             Some(base) => (base.to_string(), true),
             None => (keyword.clone(), false),
         };
-        if !layout.names.contains(&base.as_str()) {
+        let is = |l: &&Layout| l.names.contains(&base.as_str());
+        if !layouts.iter().any(is) && KNOWN.iter().any(is) {
+            // Another material's keyword (a deck holding rock and jet): its cards are skipped.
+            k += usize::from(titled);
+            while lines.get(k).is_some_and(|(_, l)| !l.starts_with('*')) {
+                k += 1;
+            }
+            continue;
+        }
+        let Some(which) = layouts.iter().position(is) else {
+            let expected: Vec<&str> = layouts.iter().map(|l| l.names[0]).collect();
             return Err(at(
                 number,
                 format!(
                     "{keyword} is not supported here (expected {})",
-                    layout.names[0]
+                    expected.join(" and ")
                 ),
             ));
-        }
-        if values.is_some() {
+        };
+        let layout = layouts[which];
+        if values[which].is_some() {
             return Err(at(
                 number,
                 format!("a second {keyword}: the deck must hold one"),
@@ -291,6 +398,11 @@ fn read_one(text: &str, units: UnitSystem, layout: &Layout) -> Result<Vec<f64>, 
             }
             for (slot, &(name, kind)) in card.iter().enumerate() {
                 let field = given.get(slot).copied().unwrap_or("");
+                let default = layout.optional.iter().find(|(n, _)| *n == name);
+                if let (true, Some(&(_, value))) = (field.is_empty(), default) {
+                    read.push(value * units.scale(kind));
+                    continue;
+                }
                 let value: f64 = field.parse().map_err(|_| {
                     at(
                         card_line,
@@ -306,14 +418,14 @@ fn read_one(text: &str, units: UnitSystem, layout: &Layout) -> Result<Vec<f64>, 
                 read.push(value * units.scale(kind));
             }
         }
-        values = Some(read);
+        values[which] = Some(read);
     }
-    values.ok_or_else(|| {
-        at(
-            lines.last().map_or(1, |l| l.0),
-            format!("no {} in the deck", layout.names[0]),
-        )
-    })
+    let last = lines.last().map_or(1, |l| l.0);
+    layouts
+        .iter()
+        .zip(values)
+        .map(|(layout, v)| v.ok_or_else(|| at(last, format!("no {} in the deck", layout.names[0]))))
+        .collect()
 }
 
 /// `si` (card order, SI) as a `layout` deck in `units`, fixed-width cards.
@@ -403,6 +515,57 @@ pub fn read_johnson_cook(
         m: v[12],
         reference_strain_rate_per_s: v[15],
     })
+}
+
+/// Reads the deck's *MAT_NULL and *EOS_GRUNEISEN into a Mie-Grüneisen set (the density from
+/// MAT_NULL's RO). The jet enters at the reference state, so E0 must be 0 and V0 1; MAT_NULL's
+/// cutoff, viscosity and erosion fields are read and not kept (the scene sets its own
+/// `jet.tension_limit_mpa`, and the fluid's viscosity is the solver's).
+pub fn read_gruneisen(text: &str, units: UnitSystem) -> Result<GruneisenParameters, KeywordError> {
+    let decks = read_deck(text, units, &[&MAT_NULL, &EOS_GRUNEISEN])?;
+    let (null, eos) = (&decks[0], &decks[1]);
+    let (e0, v0) = (eos[7], eos[8]);
+    if e0 != 0.0 || v0 != 1.0 {
+        return Err(unsupported(
+            text,
+            "*EOS_",
+            format!("E0 = {e0}, V0 = {v0}: the jet enters at the reference state (E0 = 0, V0 = 1)"),
+        ));
+    }
+    Ok(GruneisenParameters {
+        reference_density_kg_m3: null[1],
+        c_m_s: eos[1],
+        s1: eos[2],
+        s2: eos[3],
+        s3: eos[4],
+        gamma0: eos[5],
+        a: eos[6],
+    })
+}
+
+/// `p` as a *MAT_NULL with its *EOS_GRUNEISEN in `units` (material and EOS id `mid`).
+pub fn write_gruneisen(p: &GruneisenParameters, units: UnitSystem, mid: u32) -> String {
+    let id = f64::from(mid);
+    let null = write_one(
+        &MAT_NULL,
+        &[id, p.reference_density_kg_m3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        units,
+        "the jet fluid",
+    );
+    let eos = write_one(
+        &EOS_GRUNEISEN,
+        &[id, p.c_m_s, p.s1, p.s2, p.s3, p.gamma0, p.a, 0.0, 1.0],
+        units,
+        "its Mie-Grüneisen EOS",
+    );
+    // One deck: the second keyword's frame lines go.
+    let body = |deck: &str| -> String {
+        deck.lines()
+            .filter(|l| *l != "*KEYWORD" && *l != "*END")
+            .map(|l| format!("{l}\n"))
+            .collect()
+    };
+    format!("*KEYWORD\n{}{}*END\n", body(&null), body(&eos))
 }
 
 /// `p` as a *MAT_PLASTIC_KINEMATIC deck (ETAN = E H / (E + H), BETA = 1) in `units`.
@@ -626,6 +789,32 @@ $       D1        D2        K1        K2        K3        FS
             .unwrap_err()
             .message
             .contains("SRC"));
+    }
+
+    #[test]
+    fn the_ls_dyna_water_reads_from_a_null_material_and_its_eos_in_two_systems() {
+        let water = GruneisenParameters::water_ls_dyna();
+        for (units, _) in UnitSystem::ALL {
+            let deck = write_gruneisen(&water, units, 4);
+            let back = read_gruneisen(&deck, units).unwrap();
+            assert_eq!(write_gruneisen(&back, units, 4), deck, "{}", units.name());
+            assert!((back.c_m_s / water.c_m_s - 1.0).abs() < 1e-12, "{back:?}");
+        }
+        // As typed in g-cm-us (C in cm/us), card 2 left blank: V0 = 1.
+        let typed = "*MAT_NULL\n1, 1.0\n*EOS_GRUNEISEN\n1, 0.148, 1.75, 0, 0, 0.28, 0, 0\n\n";
+        let e = read_gruneisen(typed, UnitSystem::GCmUs).unwrap_err();
+        assert!(
+            e.message.contains("the card starting with V0 is missing"),
+            "{e}"
+        );
+        let typed = typed.replace("0.28, 0, 0\n\n", "0.28, 0, 0\n,\n");
+        let read = read_gruneisen(&typed, UnitSystem::GCmUs).unwrap();
+        assert!((read.c_m_s - 1480.0).abs() < 1e-9 && read.reference_density_kg_m3 == 1000.0);
+        let heated = typed.replace("0.28, 0, 0\n", "0.28, 0, 1e-5\n");
+        assert!(read_gruneisen(&heated, UnitSystem::GCmUs)
+            .unwrap_err()
+            .message
+            .contains("E0"));
     }
 
     #[test]

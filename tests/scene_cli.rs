@@ -168,3 +168,54 @@ fn a_rock_deck_in_one_unit_system_exports_to_another_and_reads_back_the_same_roc
         "{said}"
     );
 }
+
+#[test]
+fn a_scenes_exported_deck_drives_both_its_rock_and_its_jet_and_exports_again_the_same() {
+    let export = |scene: &std::path::Path| {
+        let out = rockjet(&[
+            "keyword",
+            "export",
+            scene.to_str().unwrap(),
+            "--units",
+            "kg-mm-ms",
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let plain = scene_file("deck-both-plain", TINY);
+    let deck = export(&plain);
+    assert!(deck.contains("*MAT_JOHNSON_HOLMQUIST_CONCRETE") && deck.contains("*EOS_GRUNEISEN"));
+    let text = TINY
+        .replace(
+            "depth_mm = 5.0",
+            "depth_mm = 5.0\nkeyword_file = \"all.k\"\nkeyword_units = \"kg-mm-ms\"",
+        )
+        .replace(
+            "eos = \"gruneisen-water\"",
+            "eos = \"keyword\"\nkeyword_file = \"all.k\"\nkeyword_units = \"kg-mm-ms\"",
+        );
+    let from_deck = scene_file("deck-both", &text);
+    std::fs::write(from_deck.parent().unwrap().join("all.k"), &deck).unwrap();
+    assert_eq!(export(&from_deck), deck);
+    // The scene check of both gives the same jet.
+    let check = |scene: &std::path::Path| {
+        let out = rockjet(&["scene", "check", scene.to_str().unwrap()]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        text.lines()
+            .find(|l| l.contains("jet from the nozzle"))
+            .unwrap()
+            .replace("(keyword)", "(gruneisen-water)")
+    };
+    assert_eq!(check(&from_deck), check(&plain));
+}

@@ -67,6 +67,7 @@ impl JetFluid {
         fluid: FluidKind,
         flow: &NozzleFlow,
         cutoff_pa: f64,
+        deck: Option<GruneisenParameters>,
     ) -> Result<Self, SceneError> {
         let build = |e: String| SceneError::Build(format!("jet EOS {}: {e}", choice.name()));
         let printed = |params: GruneisenParameters| -> Result<Self, SceneError> {
@@ -84,6 +85,7 @@ impl JetFluid {
         match choice {
             JetEos::SeedTable1 => printed(super::seed_table1()),
             JetEos::GruneisenWater => printed(GruneisenParameters::water_ls_dyna()),
+            JetEos::Keyword => printed(deck.ok_or_else(|| build("the deck was not read".into()))?),
             JetEos::GruneisenFitted => {
                 let real = *fluid.fluid();
                 let fit = fit_hugoniot(

@@ -71,8 +71,8 @@ pub enum SceneError {
         /// The range it must lie in.
         reason: &'static str,
     },
-    /// The rock's LS-DYNA deck could not be read ([`crate::keyword`]).
-    #[error("rock.keyword_file {file}: line {line}: {message}")]
+    /// A scene's LS-DYNA deck could not be read ([`crate::keyword`]); line 0: the file itself.
+    #[error("keyword file {file}: line {line}: {message}")]
     Keyword {
         /// The deck, as the scene names it.
         file: String,

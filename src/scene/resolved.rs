@@ -101,6 +101,7 @@ impl ResolvedScene {
             scene.jet.fluid,
             &flow,
             -scene.jet.tension_limit_mpa * 1e6,
+            scene.jet.deck,
         )?;
         let spacing_m = scene.run.spacing_mm * 1e-3;
         let output_interval_s = scene.run.output_interval_us * 1e-6;

@@ -5,7 +5,7 @@
 use super::{ResolvedScene, SceneError};
 use crate::eos::gruneisen::GruneisenParameters;
 use crate::eos::FluidKind;
-use crate::keyword::{read_hjc, UnitSystem};
+use crate::keyword::{read_gruneisen, read_hjc, KeywordError, UnitSystem};
 use crate::material::hjc::HjcParameters;
 use crate::sph::geometry::Geometry;
 use crate::sph::settings::SphSettings;
@@ -25,6 +25,8 @@ pub enum JetEos {
     GruneisenFitted,
     /// The real-fluid table.
     Tabulated,
+    /// The Mie-Grüneisen set of `jet.keyword_file` (*MAT_NULL with *EOS_GRUNEISEN).
+    Keyword,
 }
 
 impl JetEos {
@@ -35,6 +37,7 @@ impl JetEos {
             JetEos::GruneisenWater => "gruneisen-water",
             JetEos::GruneisenFitted => "gruneisen-fitted",
             JetEos::Tabulated => "tabulated",
+            JetEos::Keyword => "keyword",
         }
     }
 }
@@ -224,6 +227,16 @@ pub struct Jet {
     /// Largest tension below the ambient the jet fluid holds before it cavitates [MPa].
     #[serde(default)]
     pub tension_limit_mpa: f64,
+    /// An LS-DYNA deck with the jet fluid's *MAT_NULL and *EOS_GRUNEISEN, for `eos = "keyword"`,
+    /// relative to the scene file (read by the caller: [`Scene::with_decks`]).
+    #[serde(default)]
+    pub keyword_file: Option<String>,
+    /// The deck's unit system (`kg-m-s`, `g-cm-us`, `ton-mm-s`, `kg-mm-ms`).
+    #[serde(default)]
+    pub keyword_units: Option<String>,
+    /// The deck's Mie-Grüneisen set, once read.
+    #[serde(skip)]
+    pub(super) deck: Option<GruneisenParameters>,
 }
 
 fn default_outlet_pressure_mpa() -> f64 {
@@ -387,41 +400,94 @@ impl Scene {
 
     /// The scene resolved into SI units with its nozzle flow and jet fluid ([`ResolvedScene`]).
     pub fn resolve(&self) -> Result<ResolvedScene, SceneError> {
-        if let (Some(file), false) = (&self.rock.keyword_file, self.rock.deck_read) {
-            return Err(SceneError::Unsupported {
-                key: "rock.keyword_file",
+        let unread = |key, file: &Option<String>, read: bool| match (file, read) {
+            (Some(file), false) => Err(SceneError::Unsupported {
+                key,
                 value: file.clone(),
-                reason: "the deck has not been read (Scene::with_rock_deck)",
+                reason: "the deck has not been read (Scene::with_decks)",
+            }),
+            _ => Ok(()),
+        };
+        unread(
+            "rock.keyword_file",
+            &self.rock.keyword_file,
+            self.rock.deck_read,
+        )?;
+        unread(
+            "jet.keyword_file",
+            &self.jet.keyword_file,
+            self.jet.deck.is_some(),
+        )?;
+        if (self.jet.eos == JetEos::Keyword) != self.jet.keyword_file.is_some() {
+            return Err(SceneError::Unsupported {
+                key: "jet.eos",
+                value: self.jet.eos.name().into(),
+                reason: "eos = \"keyword\" and jet.keyword_file go together",
             });
         }
         ResolvedScene::new(self.clone())
     }
 
-    /// The scene with the rock's HJC parameters from the text of its `rock.keyword_file`, in
-    /// `rock.keyword_units` ([`crate::keyword`]).
-    pub fn with_rock_deck(mut self, deck: &str) -> Result<Self, SceneError> {
-        let Some(file) = self.rock.keyword_file.clone() else {
-            return Ok(self);
-        };
-        let units_name = self.rock.keyword_units.clone().unwrap_or_default();
-        let units = UnitSystem::named(&units_name).ok_or(SceneError::Unsupported {
-            key: "rock.keyword_units",
-            value: units_name,
-            reason: "a deck needs its unit system: kg-m-s, g-cm-us, ton-mm-s or kg-mm-ms",
-        })?;
-        if self.rock.hjc != HjcParameters::default() {
-            return Err(SceneError::Unsupported {
-                key: "rock.keyword_file",
-                value: file,
-                reason: "give the rock's parameters in [rock.hjc] or in the deck, not both",
-            });
+    /// The jet's Mie-Grüneisen set when the scene fixes one (the seed's Table 1, the LS-DYNA
+    /// water, a deck's); None for `gruneisen-fitted` and `tabulated`, which come from the
+    /// nozzle's exit state ([`ResolvedScene`] holds the fitted set).
+    pub fn printed_jet_gruneisen(&self) -> Option<GruneisenParameters> {
+        match self.jet.eos {
+            JetEos::SeedTable1 => Some(seed_table1()),
+            JetEos::GruneisenWater => Some(GruneisenParameters::water_ls_dyna()),
+            JetEos::Keyword => self.jet.deck,
+            JetEos::GruneisenFitted | JetEos::Tabulated => None,
         }
-        self.rock.hjc = read_hjc(deck, units).map_err(|e| SceneError::Keyword {
-            file,
-            line: e.line,
-            message: e.message,
-        })?;
-        self.rock.deck_read = true;
+    }
+
+    /// The scene with its LS-DYNA decks read ([`crate::keyword`]): `rock.keyword_file` (the
+    /// rock's *MAT_111, in place of `[rock.hjc]`) and `jet.keyword_file` (the fluid's *MAT_NULL
+    /// and *EOS_GRUNEISEN). `read` gives a deck's text from its name as the scene writes it (the
+    /// library reads no files); its error is the reason.
+    pub fn with_decks(
+        mut self,
+        mut read: impl FnMut(&str) -> Result<String, String>,
+    ) -> Result<Self, SceneError> {
+        let units = |key: &'static str, name: &Option<String>| {
+            let name = name.clone().unwrap_or_default();
+            UnitSystem::named(&name).ok_or(SceneError::Unsupported {
+                key,
+                value: name,
+                reason: "a deck needs its unit system: kg-m-s, g-cm-us, ton-mm-s or kg-mm-ms",
+            })
+        };
+        let failed = |file: String| {
+            move |e: KeywordError| SceneError::Keyword {
+                file,
+                line: e.line,
+                message: e.message,
+            }
+        };
+        let unreadable = |file: String| {
+            move |reason: String| SceneError::Keyword {
+                file,
+                line: 0,
+                message: format!("cannot read it: {reason}"),
+            }
+        };
+        if let Some(file) = self.rock.keyword_file.clone() {
+            let system = units("rock.keyword_units", &self.rock.keyword_units)?;
+            if self.rock.hjc != HjcParameters::default() {
+                return Err(SceneError::Unsupported {
+                    key: "rock.keyword_file",
+                    value: file,
+                    reason: "give the rock's parameters in [rock.hjc] or in the deck, not both",
+                });
+            }
+            let text = read(&file).map_err(unreadable(file.clone()))?;
+            self.rock.hjc = read_hjc(&text, system).map_err(failed(file))?;
+            self.rock.deck_read = true;
+        }
+        if let Some(file) = self.jet.keyword_file.clone() {
+            let system = units("jet.keyword_units", &self.jet.keyword_units)?;
+            let text = read(&file).map_err(unreadable(file.clone()))?;
+            self.jet.deck = Some(read_gruneisen(&text, system).map_err(failed(file))?);
+        }
         Ok(self)
     }
 }

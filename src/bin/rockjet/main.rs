@@ -54,7 +54,7 @@ enum Command {
     Nozzle(nozzle::NozzleArgs),
     /// Fluid properties at (T, p): one state, or every row of a CSV with columns T_K,p_Pa.
     Eos(eos::EosArgs),
-    /// LS-DYNA keyword decks: `keyword export SCENE` writes the scene's rock as *MAT_111.
+    /// LS-DYNA keyword decks: `keyword export SCENE` writes the scene's materials as cards.
     Keyword {
         #[command(subcommand)]
         command: KeywordCommand,
@@ -63,7 +63,7 @@ enum Command {
 
 #[derive(Subcommand)]
 enum KeywordCommand {
-    /// Write the scene's rock (HJC) as a *MAT_JOHNSON_HOLMQUIST_CONCRETE card.
+    /// Write the scene's rock (*MAT_111) and Mie-Grüneisen jet (*MAT_NULL, *EOS_GRUNEISEN).
     Export(keyword::ExportArgs),
 }
 

@@ -5,24 +5,21 @@ use crate::UsageError;
 use rockjet::scene::{Scene, SceneError};
 use std::path::Path;
 
-/// The scene file at `path`, parsed and checked, with its rock deck read (`rock.keyword_file`,
-/// relative to the scene's folder); exit 2 when it is not.
+/// The scene file at `path`, parsed and checked, with its LS-DYNA decks read
+/// (`rock.keyword_file`, `jet.keyword_file`, relative to the scene's folder); exit 2 when it is
+/// not.
 pub(super) fn load(path: &Path) -> Result<Scene, UsageError> {
     let refuse = |e: &dyn std::fmt::Display| UsageError(format!("scene {}: {e}", path.display()));
     let text = std::fs::read_to_string(path)
         .map_err(|e| UsageError(format!("cannot read scene {}: {e}", path.display())))?;
-    let scene = Scene::from_toml(&text).map_err(|e| refuse(&e))?;
-    let Some(file) = scene.rock.keyword_file.clone() else {
-        return Ok(scene);
-    };
-    let deck_path = path.parent().unwrap_or(Path::new(".")).join(&file);
-    let deck = std::fs::read_to_string(&deck_path).map_err(|e| {
-        refuse(&format!(
-            "cannot read rock.keyword_file {}: {e}",
-            deck_path.display()
-        ))
-    })?;
-    scene.with_rock_deck(&deck).map_err(|e| refuse(&e))
+    let folder = path.parent().unwrap_or(Path::new("."));
+    Scene::from_toml(&text)
+        .and_then(|scene| {
+            scene.with_decks(|file| {
+                std::fs::read_to_string(folder.join(file)).map_err(|e| e.to_string())
+            })
+        })
+        .map_err(|e| refuse(&e))
 }
 
 /// A scene error as the CLI reports it: a scene that cannot be built is a failure (exit 1),

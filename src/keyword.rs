@@ -613,30 +613,10 @@ pub fn write_johnson_cook(p: &JohnsonCookParameters, units: UnitSystem, mid: u32
 
 /// `p` as a *MAT_111 deck in `units`, fixed-width cards, material id `mid`.
 pub fn write_hjc(p: &HjcParameters, units: UnitSystem, mid: u32) -> String {
-    let si = [
-        f64::from(mid),
-        p.density_kg_m3,
-        p.shear_modulus_pa,
-        p.a,
-        p.b,
-        p.c,
-        p.n,
-        p.fc_pa,
-        p.tensile_strength_pa,
-        p.reference_strain_rate_per_s,
-        p.efmin,
-        p.smax,
-        p.p_crush_pa,
-        p.mu_crush,
-        p.p_lock_pa,
-        p.mu_lock,
-        p.d1,
-        p.d2,
-        p.k1_pa,
-        p.k2_pa,
-        p.k3_pa,
-        0.0,
-    ];
+    // MID, the library's card order, FS = 0.
+    let mut si = vec![f64::from(mid)];
+    si.extend(p.to_mat111_cards());
+    si.push(0.0);
     write_one(&MAT_111, &si, units, "the rock's HJC parameters")
 }
 
@@ -695,42 +675,11 @@ $       D1        D2        K1        K2        K3        FS
 0.04, 1.0, 85000, -171000, 208000, 0
 ";
 
+    /// Equal to 1e-12 relative: a g-cm-us card carries each value through a power of ten.
     fn close(a: &HjcParameters, b: &HjcParameters) -> bool {
-        let (x, y) = (
-            write_hjc(a, UnitSystem::KgMS, 1),
-            write_hjc(b, UnitSystem::KgMS, 1),
-        );
-        let (x, y) = (
-            read_hjc(&x, UnitSystem::KgMS).unwrap(),
-            read_hjc(&y, UnitSystem::KgMS).unwrap(),
-        );
-        let fields = |p: &HjcParameters| {
-            [
-                p.density_kg_m3,
-                p.shear_modulus_pa,
-                p.a,
-                p.b,
-                p.c,
-                p.n,
-                p.fc_pa,
-                p.tensile_strength_pa,
-                p.reference_strain_rate_per_s,
-                p.efmin,
-                p.smax,
-                p.p_crush_pa,
-                p.mu_crush,
-                p.p_lock_pa,
-                p.mu_lock,
-                p.d1,
-                p.d2,
-                p.k1_pa,
-                p.k2_pa,
-                p.k3_pa,
-            ]
-        };
-        fields(&x)
-            .iter()
-            .zip(fields(&y))
+        let (x, y) = (a.to_mat111_cards(), b.to_mat111_cards());
+        x.iter()
+            .zip(y)
             .all(|(u, v)| (u - v).abs() <= 1e-12 * u.abs().max(v.abs()))
     }
 

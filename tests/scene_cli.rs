@@ -219,3 +219,19 @@ fn a_scenes_exported_deck_drives_both_its_rock_and_its_jet_and_exports_again_the
     };
     assert_eq!(check(&from_deck), check(&plain));
 }
+
+#[test]
+fn a_scene_file_that_is_not_utf8_exits_2_saying_so() {
+    let path = scene_file("not-utf8", TINY);
+    let mut bytes = TINY.as_bytes().to_vec();
+    bytes.splice(20..20, [0xff, 0xfe, 0x80]);
+    std::fs::write(&path, bytes).unwrap();
+    for command in [&["scene", "check"][..], &["run"][..]] {
+        let mut args = command.to_vec();
+        args.push(path.to_str().unwrap());
+        let out = rockjet(&args);
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{said}");
+        assert!(said.contains("UTF-8") && said.contains("scene"), "{said}");
+    }
+}

@@ -143,6 +143,32 @@ impl HjcParameters {
             k3_pa: v[19],
         }
     }
+
+    /// The fields in the card order of [`HjcParameters::from_mat111_cards`], its inverse.
+    pub fn to_mat111_cards(&self) -> [f64; 20] {
+        [
+            self.density_kg_m3,
+            self.shear_modulus_pa,
+            self.a,
+            self.b,
+            self.c,
+            self.n,
+            self.fc_pa,
+            self.tensile_strength_pa,
+            self.reference_strain_rate_per_s,
+            self.efmin,
+            self.smax,
+            self.p_crush_pa,
+            self.mu_crush,
+            self.p_lock_pa,
+            self.mu_lock,
+            self.d1,
+            self.d2,
+            self.k1_pa,
+            self.k2_pa,
+            self.k3_pa,
+        ]
+    }
 }
 
 /// Parameters that cannot describe a material.

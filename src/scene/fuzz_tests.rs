@@ -264,8 +264,8 @@ enum Outcome {
 fn run_case(case: &Case) -> Result<Outcome, TestCaseError> {
     let about = &case.about;
     let Ok(text) = std::str::from_utf8(&case.bytes) else {
-        // The CLI refuses a file that is not UTF-8 before parsing (`rockjet scene check` reads
-        // it with `read_to_string`); the corpus's CLI test covers that path.
+        // The CLI refuses a file that is not UTF-8 before parsing (it reads it with
+        // `read_to_string`): `tests/scene_cli.rs` checks that exit 2.
         return Ok(Outcome::Refused);
     };
     let names = |e: &SceneError| -> Result<(), TestCaseError> {

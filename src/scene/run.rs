@@ -193,6 +193,24 @@ impl<const D: usize> JetRun<D> {
             .collect()
     }
 
+    /// The rock's damage in the plane through the jet axis: (distance from the axis [m], height
+    /// above the original surface [m], damage) per rock particle; in 3-D those within half a
+    /// spacing of the x-z symmetry plane.
+    pub fn damage_slice(&self) -> Vec<(f64, f64, f64)> {
+        let p = &self.sim.particles;
+        let in_plane = |i: usize| D == 2 || p.position_m[i][1] < 0.5 * self.spacing_m();
+        (0..p.len())
+            .filter(|&i| p.material[i] == ROCK && in_plane(i))
+            .map(|i| {
+                (
+                    p.position_m[i][0],
+                    p.position_m[i][D - 1],
+                    self.sim.damage(i),
+                )
+            })
+            .collect()
+    }
+
     /// Width of a pit bin: two spacings [m].
     pub fn pit_bin_m(&self) -> f64 {
         2.0 * self.spacing_m()

@@ -17,7 +17,7 @@
 //! differs) or a missing or corrupt one exits 2.
 
 use super::scene::{load, refused};
-use crate::io::plot::{write_animation, FieldPlot};
+use crate::io::plot::{damage_map, write_animation, FieldPlot};
 use crate::io::progress::Progress;
 
 use crate::io::vtu::{read_damage_slice, write_collection, write_snapshot};
@@ -378,28 +378,15 @@ fn snapshot_name(k: usize) -> String {
     format!("snapshot_{k:04}.vtu")
 }
 
-/// The rock's damage at output `k` in the plane through the axis, read back from its snapshot
-/// (in 3-D the particles within half a spacing of the x-z symmetry plane), mirrored across the
-/// axis to show the whole pit [mm].
+/// The damage map of output `k`, read back from its snapshot.
 fn damage_frame(
     out: &Path,
     k: usize,
     time_s: f64,
     spacing_m: f64,
 ) -> anyhow::Result<FieldPlot<'static>> {
-    let points = read_damage_slice(&out.join(snapshot_name(k)), ROCK, spacing_m)?;
-    Ok(FieldPlot {
-        title: format!(
-            "Rock damage at {:.1} us (mirrored across the jet axis)",
-            time_s * 1e6
-        ),
-        x_label: "distance from the jet axis [mm]",
-        y_label: "height above the rock surface [mm]",
-        value_label: "damage D [-]",
-        points,
-        value_range: (0.0, 1.0),
-        extent: None,
-    })
+    let slice = read_damage_slice(&out.join(snapshot_name(k)), ROCK, spacing_m)?;
+    Ok(damage_map(&slice, time_s))
 }
 
 /// `damage.png` at the last output and, with `--animate`, `damage.gif` with a frame per

@@ -208,6 +208,26 @@ pub struct FieldPlot<'a> {
     pub extent: Option<[f64; 4]>,
 }
 
+/// The rock's damage map: `slice` as (distance from the axis [m], height [m], damage), mirrored
+/// across the axis to show the whole pit, in mm, at `time_s`.
+pub fn damage_map(slice: &[(f64, f64, f64)], time_s: f64) -> FieldPlot<'static> {
+    FieldPlot {
+        title: format!(
+            "Rock damage at {:.1} us (mirrored across the jet axis)",
+            time_s * 1e6
+        ),
+        x_label: "distance from the jet axis [mm]",
+        y_label: "height above the rock surface [mm]",
+        value_label: "damage D [-]",
+        points: slice
+            .iter()
+            .flat_map(|&(r, z, d)| [(r * 1e3, z * 1e3, d), (-r * 1e3, z * 1e3, d)])
+            .collect(),
+        value_range: (0.0, 1.0),
+        extent: None,
+    }
+}
+
 /// The (x0, x1, y0, y1) of the finite points; None when there are none.
 fn extent_of(points: &[(f64, f64, f64)]) -> Option<[f64; 4]> {
     let finite = points

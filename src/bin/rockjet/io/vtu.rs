@@ -132,10 +132,10 @@ fn data_array<'a>(text: &'a str, header: &str) -> Option<impl Iterator<Item = f6
     )
 }
 
-/// The rock's damage in the plane through the jet axis from a snapshot of [`write_snapshot`]:
-/// (distance from the axis [mm], height [mm], damage) per rock particle (material `rock`),
-/// mirrored across the axis. In 3-D (points off the x-z plane) the particles within half a
-/// spacing of it.
+/// The rock's damage in the plane through the jet axis from a snapshot of [`write_snapshot`], as
+/// `rockjet::scene::JetRun::damage_slice` gives it from the simulation: (distance from the axis
+/// [m], height [m], damage) per rock particle (material `rock`); in 3-D (points off the x-z
+/// plane) those within half a spacing of it.
 pub fn read_damage_slice(
     path: &Path,
     rock: u16,
@@ -167,10 +167,9 @@ pub fn read_damage_slice(
     Ok((0..damage.len())
         .filter(|&i| material[i] == f64::from(rock))
         .filter(|&i| planar || xyz[i][1].abs() < 0.5 * spacing_m)
-        .flat_map(|i| {
+        .map(|i| {
             let height = if planar { xyz[i][1] } else { xyz[i][2] };
-            let (r, z, d) = (xyz[i][0] * 1e3, height * 1e3, damage[i]);
-            [(r, z, d), (-r, z, d)]
+            (xyz[i][0], height, damage[i])
         })
         .collect())
 }

@@ -113,6 +113,8 @@ struct Record {
     mass_error: f64,
     /// Why the run stopped early, if it did.
     error: Option<String>,
+    /// The rock's damage slice (`JetRun::damage_slice`) at each observation, for the animation.
+    frames: Vec<Vec<(f64, f64, f64)>>,
 }
 
 impl Record {

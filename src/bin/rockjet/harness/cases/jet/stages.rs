@@ -1,7 +1,8 @@
 //! `jet-damage-stages`: the failed count of CO2 at 340 K against seed time, with its
-//! three-stage fit.
+//! three-stage fit; in full mode an animation of each run's damage (`damage_<eos>_<dx>mm.gif`).
 
 use super::*;
+use crate::io::plot::{damage_map, write_animation, FieldPlot};
 
 pub struct JetDamageStages(pub(super) Arc<RunStore>);
 
@@ -97,6 +98,23 @@ impl Case for JetDamageStages {
                 "effective stress [MPa]",
                 &|o| o.probe_stress_pa.get(k).copied().unwrap_or(f64::NAN) * 1e-6,
             )?;
+        }
+        // Full mode: the damage's growth, one frame per observation (10 us), per run.
+        if ctx.mode == Mode::Full {
+            for r in records.iter().filter(|r| !r.frames.is_empty()) {
+                let frames: Vec<FieldPlot> = r
+                    .frames
+                    .iter()
+                    .zip(&r.series)
+                    .map(|(slice, o)| damage_map(slice, o.time_s))
+                    .collect();
+                let name = format!(
+                    "damage_{}_{}mm.gif",
+                    r.variant.eos.name(),
+                    r.variant.spacing_mm
+                );
+                write_animation(&ctx.dir.join(name), &frames, 200)?;
+            }
         }
         Ok(health(&records))
     }

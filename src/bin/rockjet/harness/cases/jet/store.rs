@@ -19,6 +19,7 @@ fn run_variant(variant: Variant) -> Record {
         energy_error: f64::NAN,
         mass_error: f64::NAN,
         error: None,
+        frames: Vec::new(),
     };
     let outcome = (|| -> Result<(), String> {
         let scene = variant.scene()?.resolve().map_err(|e| e.to_string())?;
@@ -27,11 +28,13 @@ fn run_variant(variant: Variant) -> Record {
         let end_s = record.arrival_s + (SEED_END_US - SEED_ARRIVAL_US) * 1e-6;
         let start = run.observe();
         record.series.push(start.clone());
+        record.frames.push(run.damage_slice());
         let mut k = 1;
         loop {
             let t = (k as f64 * SAMPLE_US * 1e-6).min(end_s);
             run.advance_to(t, |_| {}).map_err(|e| e.to_string())?;
             record.series.push(run.observe());
+            record.frames.push(run.damage_slice());
             if t >= end_s {
                 break;
             }

@@ -307,19 +307,34 @@ fn fields(line: &str) -> Vec<&str> {
     }
 }
 
-/// The SI field values of the deck's one `layout` keyword, in card order.
-fn read_one(text: &str, units: UnitSystem, layout: &Layout) -> Result<Vec<f64>, KeywordError> {
+/// One keyword as read: the line it stands on and its fields' SI values in card order.
+struct Read {
+    line: usize,
+    values: Vec<f64>,
+}
+
+impl Read {
+    /// An error about this keyword's values, at its line.
+    fn refuse<T>(&self, message: String) -> Result<T, KeywordError> {
+        Err(KeywordError {
+            line: self.line,
+            message,
+        })
+    }
+}
+
+/// The deck's one `layout` keyword.
+fn read_one(text: &str, units: UnitSystem, layout: &Layout) -> Result<Read, KeywordError> {
     let mut all = read_deck(text, units, &[layout])?;
     Ok(all.remove(0))
 }
 
-/// The SI field values of each of `layouts` (one keyword each, all present; no other keyword),
-/// in card order.
+/// Each of `layouts` as read (one keyword each, all present; no other keyword).
 fn read_deck(
     text: &str,
     units: UnitSystem,
     layouts: &[&Layout],
-) -> Result<Vec<Vec<f64>>, KeywordError> {
+) -> Result<Vec<Read>, KeywordError> {
     let at = |line: usize, message: String| KeywordError { line, message };
     let lines: Vec<(usize, &str)> = text
         .lines()
@@ -327,7 +342,7 @@ fn read_deck(
         .map(|(k, l)| (k + 1, l.trim_end()))
         .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('$'))
         .collect();
-    let mut values: Vec<Option<Vec<f64>>> = vec![None; layouts.len()];
+    let mut values: Vec<Option<Read>> = layouts.iter().map(|_| None).collect();
     let mut k = 0;
     while k < lines.len() {
         let (number, line) = lines[k];
@@ -418,7 +433,10 @@ fn read_deck(
                 read.push(value * units.scale(kind));
             }
         }
-        values[which] = Some(read);
+        values[which] = Some(Read {
+            line: number,
+            values: read,
+        });
     }
     let last = lines.last().map_or(1, |l| l.0);
     layouts
@@ -453,28 +471,20 @@ fn write_one(layout: &Layout, si: &[f64], units: UnitSystem, what: &str) -> Stri
 
 /// Reads the deck's one *MAT_111 into SI parameters.
 pub fn read_hjc(text: &str, units: UnitSystem) -> Result<HjcParameters, KeywordError> {
-    let v = read_one(text, units, &MAT_111)?;
+    let v = read_one(text, units, &MAT_111)?.values;
     // Without MID (first) and FS (last): the library's card order.
     let mut cards = [0.0; 20];
     cards.copy_from_slice(&v[1..21]);
     Ok(HjcParameters::from_mat111_cards(cards))
 }
 
-/// An error at the keyword's line about one field's value.
-fn unsupported(text: &str, keyword: &str, message: String) -> KeywordError {
-    let line = text
-        .lines()
-        .position(|l| l.trim_start().to_uppercase().starts_with(keyword))
-        .map_or(1, |k| k + 1);
-    KeywordError { line, message }
-}
-
 /// Reads the deck's one *MAT_PLASTIC_KINEMATIC into bilinear J2 parameters (isotropic, rate-free:
 /// BETA = 1, SRC = SRP = 0; H = E ETAN / (E - ETAN)).
 pub fn read_bilinear(text: &str, units: UnitSystem) -> Result<BilinearParameters, KeywordError> {
-    let v = read_one(text, units, &MAT_003)?;
+    let card = read_one(text, units, &MAT_003)?;
+    let v = &card.values;
     let (e, etan, beta, src, srp) = (v[2], v[5], v[6], v[7], v[8]);
-    let refuse = |message: String| Err(unsupported(text, "*MAT_", message));
+    let refuse = |message| card.refuse(message);
     if beta != 1.0 {
         return refuse(format!(
             "BETA = {beta}: rockjet's bilinear J2 hardens isotropically (BETA = 1)"
@@ -503,7 +513,7 @@ pub fn read_johnson_cook(
     text: &str,
     units: UnitSystem,
 ) -> Result<JohnsonCookParameters, KeywordError> {
-    let v = read_one(text, units, &MAT_015)?;
+    let v = read_one(text, units, &MAT_015)?.values;
     Ok(JohnsonCookParameters {
         density_kg_m3: v[1],
         youngs_modulus_pa: v[3],
@@ -523,13 +533,11 @@ pub fn read_johnson_cook(
 /// `jet.tension_limit_mpa`, and the fluid's viscosity is the solver's).
 pub fn read_gruneisen(text: &str, units: UnitSystem) -> Result<GruneisenParameters, KeywordError> {
     let decks = read_deck(text, units, &[&MAT_NULL, &EOS_GRUNEISEN])?;
-    let (null, eos) = (&decks[0], &decks[1]);
+    let (null, eos) = (&decks[0].values, &decks[1].values);
     let (e0, v0) = (eos[7], eos[8]);
     if e0 != 0.0 || v0 != 1.0 {
-        return Err(unsupported(
-            text,
-            "*EOS_",
-            format!("E0 = {e0}, V0 = {v0}: the jet enters at the reference state (E0 = 0, V0 = 1)"),
+        return decks[1].refuse(format!(
+            "E0 = {e0}, V0 = {v0}: the jet enters at the reference state (E0 = 0, V0 = 1)"
         ));
     }
     Ok(GruneisenParameters {
@@ -760,10 +768,9 @@ $       D1        D2        K1        K2        K3        FS
         let read = read_gruneisen(&typed, UnitSystem::GCmUs).unwrap();
         assert!((read.c_m_s - 1480.0).abs() < 1e-9 && read.reference_density_kg_m3 == 1000.0);
         let heated = typed.replace("0.28, 0, 0\n", "0.28, 0, 1e-5\n");
-        assert!(read_gruneisen(&heated, UnitSystem::GCmUs)
-            .unwrap_err()
-            .message
-            .contains("E0"));
+        // Named at the *EOS_GRUNEISEN line, not the deck's first *MAT_.
+        let e = read_gruneisen(&heated, UnitSystem::GCmUs).unwrap_err();
+        assert!(e.line == 3 && e.message.contains("E0"), "{e}");
     }
 
     #[test]

@@ -335,14 +335,16 @@ fn run_in<const D: usize>(
         run.advance_to(next, |sim| {
             // Of this session's part of the run (a resumed run starts part-way).
             let fraction = (sim.time_s() - time_at_start_s) / (end - time_at_start_s);
-            let rate = (sim.steps() - steps_at_start) as f64 / started.elapsed().as_secs_f64();
-            let detail = format!(
-                "t = {:.2} of {:.2} us, {} particles, {rate:.0} steps/s",
-                sim.time_s() * 1e6,
-                end * 1e6,
-                sim.particles.len()
-            );
-            progress.update(fraction, &detail, &mut std::io::stderr());
+            let detail = || {
+                let rate = (sim.steps() - steps_at_start) as f64 / started.elapsed().as_secs_f64();
+                format!(
+                    "t = {:.2} of {:.2} us, {} particles, {rate:.0} steps/s",
+                    sim.time_s() * 1e6,
+                    end * 1e6,
+                    sim.particles.len()
+                )
+            };
+            progress.update(fraction, detail, &mut std::io::stderr());
         })
         .with_context(|| {
             format!(

@@ -97,10 +97,10 @@ pub fn run(args: VerifyArgs) -> anyhow::Result<bool> {
     let mut progress = Progress::on_stderr();
     let mut outcomes: Vec<CaseOutcome> = Vec::new();
     for (i, case) in chosen.iter().enumerate() {
-        let detail = format!("case {} of {}: {}", i + 1, chosen.len(), case.name());
+        let detail = || format!("case {} of {}: {}", i + 1, chosen.len(), case.name());
         progress.update(
             i as f64 / chosen.len() as f64,
-            &detail,
+            detail,
             &mut std::io::stderr(),
         );
         // The case's own lines follow on stdout: end the bar's line first.

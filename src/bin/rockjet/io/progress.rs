@@ -34,9 +34,10 @@ impl Progress {
     }
 
     /// Reports `fraction` (0 to 1) of the work done, with `detail` (what is done, in its own
-    /// units); the time left is the elapsed time scaled by what remains. Writes to `out` when
-    /// a bar is due or a 5 % step was crossed.
-    pub fn update(&mut self, fraction: f64, detail: &str, out: &mut impl Write) {
+    /// units: made only when a line is written, as this runs every step); the time left is the
+    /// elapsed time scaled by what remains. Writes to `out` when a bar is due or a 5 % step was
+    /// crossed.
+    pub fn update(&mut self, fraction: f64, detail: impl FnOnce() -> String, out: &mut impl Write) {
         let fraction = fraction.clamp(0.0, 1.0);
         let elapsed = self.started.elapsed().as_secs_f64();
         let left = if fraction > 0.0 {
@@ -52,6 +53,7 @@ impl Progress {
                 .last_draw
                 .is_none_or(|t| t.elapsed() >= Duration::from_millis(200));
             if due || fraction >= 1.0 {
+                let detail = detail();
                 let filled = (fraction * BAR as f64).round() as usize;
                 let _ = write!(
                     out,
@@ -67,6 +69,7 @@ impl Progress {
             let step = (fraction * 20.0 + 1e-9).floor() as usize;
             if step > self.last_step {
                 self.last_step = step;
+                let detail = detail();
                 let _ = writeln!(
                     out,
                     "{:3} % {detail}, {} elapsed, {left}",
@@ -104,7 +107,7 @@ mod tests {
         let mut progress = Progress::new(false);
         let mut out = Vec::new();
         for k in 0..=1000 {
-            progress.update(k as f64 / 1000.0, &format!("step {k}"), &mut out);
+            progress.update(k as f64 / 1000.0, || format!("step {k}"), &mut out);
         }
         let text = String::from_utf8(out).unwrap();
         let lines: Vec<&str> = text.lines().collect();

@@ -10,7 +10,10 @@
 //! - d e_i/dt   = -1/2 sum_j m_j (v_i - v_j) . A_ij grad_i W_ij
 //! - L_i        = sum_j (m_j / rho_j) (v_j - v_i) (x) grad_i W_ij   (same-material neighbours)
 //!
-//! The energy rate is the pair-symmetric form, so total energy is conserved pair by pair.
+//! The energy rate is the pair-symmetric form, so total energy is conserved pair by pair. In
+//! the axisymmetric geometry (`super::geometry`) two rings of one fluid keep that form on the
+//! areal density (F0-F2), and every other pair takes the volume form with its one-sided stress
+//! power (A0-A3); the viscosity and the artificial stress keep the pair-symmetric form.
 //! Pi_ij is Monaghan's viscosity (alpha, beta) with alpha_ij the mean of the two particles'
 //! alphas (the fixed `viscosity_alpha`, or the switch's, `super::viscosity_switch`) and beta
 //! scaled with it; W_ij uses h_ij = (h_i + h_j)/2.
@@ -42,6 +45,7 @@ use super::vec_bytes;
 use crate::kernel::{Kernel, KernelKind, SUPPORT_OVER_H};
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
+use std::f64::consts::TAU;
 
 /// The fields the pair loop reads, for real particles followed by ghosts.
 #[derive(Debug, Clone, Default)]
@@ -58,8 +62,13 @@ pub struct PairFields<const D: usize> {
     pub smoothing_length_m: Vec<f64>,
     /// Sound speed [m/s].
     pub sound_speed_m_s: Vec<f64>,
-    /// sigma / rho^2 (D x D block of the Cauchy stress) [Pa m^6/kg^2].
-    pub stress_over_rho2: Vec<SMatrix<f64, D, D>>,
+    /// The stress term T of the momentum equation: sigma / rho^2 in the planar geometry
+    /// [Pa m^6/kg^2], sigma / rho in the axisymmetric one [Pa m^3/kg] (D x D block of the
+    /// Cauchy stress).
+    pub stress_term: Vec<SMatrix<f64, D, D>>,
+    /// The pressure term p / rho [Pa m^3/kg], which axisymmetric pairs of two materials
+    /// exchange instead of the stress term.
+    pub pressure_over_rho: Vec<f64>,
     /// Artificial stress R / rho^2, zero unless switched on.
     pub artificial_stress: Vec<SMatrix<f64, D, D>>,
     /// The alpha of the artificial viscosity the pair loop uses (fixed, or the switch's
@@ -90,7 +99,8 @@ impl<const D: usize> PairFields<D> {
             + vec_bytes(&self.density_kg_m3)
             + vec_bytes(&self.smoothing_length_m)
             + vec_bytes(&self.sound_speed_m_s)
-            + vec_bytes(&self.stress_over_rho2)
+            + vec_bytes(&self.stress_term)
+            + vec_bytes(&self.pressure_over_rho)
             + vec_bytes(&self.artificial_stress)
             + vec_bytes(&self.viscosity_alpha)
             + vec_bytes(&self.material)
@@ -169,7 +179,7 @@ fn particle_rates<const D: usize>(
     let vi = f.velocity_m_s[i];
     let hi = f.smoothing_length_m[i];
     let (rho_i, c_i) = (f.density_kg_m3[i], f.sound_speed_m_s[i]);
-    let (sigma_i, r_i) = (f.stress_over_rho2[i], f.artificial_stress[i]);
+    let (stress_i, r_i) = (f.stress_term[i], f.artificial_stress[i]);
     // Solids need the velocity gradient for their stress, switched fluids for the switch.
     let switched = settings.viscosity == ViscosityForm::Switch;
     let gradient_wanted = f.solid[i] || switched;
@@ -198,7 +208,25 @@ fn particle_rates<const D: usize>(
         let vij = vi - f.velocity_m_s[j];
         let mj = f.mass_kg[j];
         let rho_j = f.density_kg_m3[j];
-        out.density_rate_kg_m3_s += mj * vij.dot(&grad);
+        // The continuity sum_j m_j v_ij . grad W; in r-z m_j over 2 pi r_i for a fluid (the
+        // areal form), over 2 pi |r_j| for a solid (A2; the hoop rate is added per particle).
+        let same_material = f.material[j] == f.material[i];
+        let continuity_weight = if axisymmetric {
+            let radius_j = ring_radius_m(&f.position_m[j]);
+            let per_radius = if same_material {
+                mj / (TAU * radius_j)
+            } else {
+                rho_true_i * mj / rho_j
+            };
+            if f.solid[i] {
+                per_radius
+            } else {
+                per_radius * radius_j / xi[0]
+            }
+        } else {
+            mj
+        };
+        out.density_rate_kg_m3_s += continuity_weight * vij.dot(&grad);
         let approach = vij.dot(&r);
         let mut pi = 0.0;
         let c_mean = 0.5 * (c_i + f.sound_speed_m_s[j]);
@@ -217,8 +245,6 @@ fn particle_rates<const D: usize>(
         }
         if diffusing && f.material[j] == f.material[i] {
             let rho_true_j = settings.geometry.volume_density(&f.position_m[j], rho_j);
-            // rho_i / rho_true_i turns the diffusion of rho into the pair loop's areal form,
-            // which the r-z hoop terms scale back (1 in the plane).
             out.density_rate_kg_m3_s += 2.0
                 * settings.density_diffusion
                 * h
@@ -226,10 +252,17 @@ fn particle_rates<const D: usize>(
                 * (rho_true_j - rho_true_i)
                 * (-r.dot(&grad))
                 / r2
-                * (mj / rho_j)
-                * (rho_i / rho_true_i);
+                * (mj / rho_j);
         }
-        let mut pair = sigma_i + f.stress_over_rho2[j];
+        // The pair tensor: the planar stresses, or the r-z stresses of two rings of one fluid
+        // in the areal form (F0), the viscosity and the artificial stress, with the
+        // pair-symmetric energy split; other r-z pairs follow in the volume form (A0).
+        let areal_pair = same_material && !f.solid[i] && !f.solid[j];
+        let mut pair = match (axisymmetric, areal_pair) {
+            (false, _) => stress_i + f.stress_term[j],
+            (true, true) => stress_i / rho_i + f.stress_term[j] / rho_j,
+            (true, false) => SMatrix::<f64, D, D>::zeros(),
+        };
         for d in 0..D {
             pair[(d, d)] -= pi;
         }
@@ -240,15 +273,31 @@ fn particle_rates<const D: usize>(
             let ratio = kernel.w(&r, h) / kernel.w(&at_spacing, h);
             pair += (r_i + f.artificial_stress[j]) * ratio.powf(ARTIFICIAL_STRESS_EXPONENT);
         }
+        let force = pair * grad;
+        out.acceleration_m_s2 += force * mj;
+        out.energy_rate_w_kg -= 0.5 * mj * vij.dot(&force);
         if axisymmetric {
             // |r_j|: an axis ghost is the ring itself, its mass that of radius |r_j|, as the pair
             // sums see it; so a uniform stress balances up to the axis.
             let radial_offset = ring_radius_m(&f.position_m[j]) - xi[0];
             out.radial_moment += mj / rho_j * radial_offset * grad[0];
         }
-        let force = pair * grad;
-        out.acceleration_m_s2 += force * mj;
-        out.energy_rate_w_kg -= 0.5 * mj * vij.dot(&force);
+        if axisymmetric && !areal_pair {
+            // (A0): m_j (T_i / eta_j + T_j / eta_i) grad W, T = sigma / rho, whose stress power
+            // is one-sided (A3); two materials exchange their pressures only.
+            let (t_i, t_j) = if same_material {
+                (stress_i, f.stress_term[j])
+            } else {
+                (
+                    SMatrix::<f64, D, D>::identity() * -f.pressure_over_rho[i],
+                    SMatrix::<f64, D, D>::identity() * -f.pressure_over_rho[j],
+                )
+            };
+            let area_j = mj / rho_j;
+            let traction_i = t_i * grad;
+            out.acceleration_m_s2 += traction_i * area_j + t_j * grad * (mj / rho_i);
+            out.energy_rate_w_kg -= area_j * vij.dot(&traction_i);
+        }
         if gradient_wanted && f.material[j] == f.material[i] {
             let volume = mj / rho_j;
             out.velocity_gradient_per_s -= (vij * volume) * grad.transpose();

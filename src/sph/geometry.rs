@@ -1,45 +1,86 @@
 //! The geometry of a simulation: planar (1-, 2- or 3-D Cartesian) or axisymmetric (2-D r-z).
 //!
-//! Axisymmetric SPH in the areal-density form with hoop terms, the formulation of Petschek &
-//! Libersky (1993, J. Comput. Phys. 109:76) and of Johnson, Stryk & Beissel (1996, CMAME
-//! 139:347) for materials with strength; the equations below are written out here from the
-//! cylindrical balance laws. A particle at (r, z) = (x[0], x[1]) stands for a ring: its mass is
-//! the ring's, m = 2 pi r rho A (A its area in the r-z plane), and the planar 2-D kernel sums run
-//! over the areal density eta = 2 pi r rho, so that sum_j m_j W_ij approximates eta and m_j / eta_j
-//! is the particle's area. With the stress tau = 2 pi r sigma per unit length of the r-z plane,
-//! tau / eta^2 = sigma / (rho eta), and the planar pair loop (`super::forces`) applied to
-//! (eta, sigma / (rho eta)) gives (1/eta) div(tau) = (1/rho) div_rz(sigma) + sigma e_r / (rho r).
-//! Against the cylindrical equations of motion,
+//! Axisymmetric SPH after Petschek & Libersky (1993, J. Comput. Phys. 109:76) and Johnson,
+//! Stryk & Beissel (1996, CMAME 139:347) for materials with strength; the equations below are
+//! written out here from the cylindrical balance laws. A particle at (r, z) = (x[0], x[1])
+//! stands for a ring: its mass is the ring's, m = 2 pi r rho A (A its area in the r-z plane), and
+//! the planar 2-D kernel sums run over the areal density eta = 2 pi r rho, so that
+//! m_j / eta_j = A_j is the particle's area. With T = sigma / rho, grad W the planar kernel
+//! gradient in (r, z), and the cylindrical equations of motion
+//! dv_r/dt = (1/rho) (d sigma_rr/dr + d sigma_rz/dz + (sigma_rr - sigma_tt) / r),
+//! dv_z/dt = (1/rho) (d sigma_rz/dr + d sigma_zz/dz + sigma_rz / r), a pair of rings takes one of
+//! two forms.
 //!
-//! - dv_r/dt = (1/rho) (d sigma_rr/dr + d sigma_rz/dz + (sigma_rr - sigma_tt) / r),
-//! - dv_z/dt = (1/rho) (d sigma_rz/dr + d sigma_zz/dz + sigma_rz / r),
+//! Two rings of one fluid: the areal form, the planar pair loop on (eta, sigma / (rho eta)):
 //!
-//! the z-equation is the pair loop's as it stands and the r-equation lacks the hoop term
-//! -sigma_tt / (rho r), added per particle (eq. A1 below). Continuity,
-//! d rho/dt = -rho (div_rz v + v_r / r), takes the pair loop's divergence in the areal form and
-//! the hoop strain rate v_r / r (A2); the energy equation adds the hoop stress power (A3):
+//! - (F0) dv_i/dt = sum_j m_j (T_i / eta_i + T_j / eta_j) grad_i W_ij + viscosity, the estimate of
+//!   (1/eta) div(2 pi r sigma) = (1/rho) div_rz(sigma) + sigma e_r / (rho r);
+//! - (F1) d rho_i/dt = sum_j mu_j (|r_j| / r_i) v_ij . grad_i W_ij - rho_i v_r,i / r_i: for
+//!   neighbours of its own fluid (mu_j = m_j / (2 pi |r_j|)) the rate of the areal summation over
+//!   2 pi r_i, and the hoop rate (mu_j as in (A2) below);
+//! - (F2) de_i/dt = -1/2 sum_j m_j v_ij . (T_i / eta_i + T_j / eta_j) grad_i W_ij, pair-symmetric.
 //!
-//! - (A1) dv_r,i/dt += -sigma_tt,i N_i / (rho_i r_i),
-//! - (A2) d rho_i/dt = (rho_i / eta_i) sum_j m_j v_ij . grad W_ij - rho_i v_r,i / r_i,
-//! - (A3) de_i/dt += sigma_tt,i v_r,i N_i / (rho_i r_i),
+//! Every other pair (a solid with its own material, and any two materials): the volume form
+//! (Colagrossi & Landrini 2003, J. Comput. Phys. 191:448) of (1 / (rho r)) div_rz(r sigma),
+//! work-conjugate to the solid's strain rate (Bonet & Lok 1999, CMAME 180:97):
+//!
+//! - (A0) dv_i/dt = sum_j m_j (T~_i / eta_j + T~_j / eta_i) grad_i W_ij + viscosity
+//!   = (1 / (rho_i r_i)) sum_j A_j (r_i sigma~_i + r_j sigma~_j) grad_i W_ij + ..., with
+//!   T~ = T for one material and -p / rho I for two: a frictionless contact, whose work is done
+//!   through the pressure alone, so that the deviator may see the same-material strain rate;
+//! - (A2) d rho_i/dt = sum_j mu_j v_ij . grad_i W_ij - rho_i v_r,i / r_i for a solid i, with
+//!   mu_j = m_j / (2 pi |r_j|) = rho_j A_j the ring's mass per radian and radius for a neighbour
+//!   of the same material: the rate of the planar summation sum_j mu_j W_ij (rho is even across
+//!   the axis, so this sum has no kink there), and the hoop rate. A neighbour of another
+//!   material counts by its area, mu_j = rho_i A_j (the multiphase continuity of Colagrossi &
+//!   Landrini): weighed by its mass, the rock's motion drove the water's density at the contact
+//!   on the axis beyond its EOS (`impinging-jet`, elastic block). A fluid ring takes (F1) from
+//!   all of its neighbours;
+//! - (A3) de_i/dt = -sum_j A_j v_ij . (T~_i grad_i W_ij), the stress power (sigma_i / rho_i) : D_i
+//!   of the strain rate the force is conjugate to, one-sided.
+//!
+//! For both, the hoop terms per particle:
+//!
+//! - (A1) dv_r,i/dt += -sigma_tt,i N_i / (rho_i r_i) and de_i/dt += sigma_tt,i v_r,i N_i / (rho_i r_i),
 //!
 //! with sigma_tt = S_tt - p, the deviator's third diagonal component, and
-//! N_i = sum_j (m_j / eta_j) (|r_j| - r_i) dW_ij/dr_i the lattice's radial moment (1 in the
-//! continuum): with it the hoop term is the pair loop's own discrete 1/r, and a uniform stress is
-//! in exact equilibrium on a uniform lattice (the pair sum of a uniform stress is
-//! -sigma N / (rho r) there). The |r_j| matters within 2h of the axis: an axis ghost at -r_k is
-//! the ring r_k itself, and its mass in the pair sums is that ring's, so the pair loop's estimate
-//! of d eta/dr sees |r_j|; the moment must see the same. This consistency factor is this code's;
-//! measured on a gas at rest in a closed cylinder, the density drift at the axis is 1e-12 with it,
-//! 6.2 % with the ghosts' signed r_j and 12 % with the continuum 1/r. The strain rate the solids
-//! see has the hoop component D_tt = v_r / r beside the r-z velocity gradient. h follows the
-//! particle's area: h = smoothing_factor sqrt(m / eta).
+//! N_i = sum_j A_j (|r_j| - r_i) dW_ij/dr_i the lattice's radial moment (1.01 in the interior
+//! of a lattice with h = 1.3 dx, 0.45 in the innermost ring): the hoop force in the pair
+//! loop's own discrete 1/r, so that a uniform stress is in exact equilibrium on a uniform
+//! lattice (the pair sum of a uniform stress is -sigma N / (rho r) there; in the volume form
+//! whatever the densities). The |r_j| matters within 2h of the axis: an axis ghost at -r_k is
+//! the ring r_k itself, its mass and areal density that ring's, and the moment sees the same;
+//! measured on a gas at rest in a closed cylinder, the density drift at the axis is 1e-12 with
+//! it. The strain rate the solids see is the same-material velocity gradient
+//! L_i = sum_j A_j (v_j - v_i) (x) grad_i W_ij with the hoop component D_tt = v_r / r.
+//! h follows the particle's area: h = smoothing_factor sqrt(m / eta).
 //!
-//! What holds exactly: the z-momentum sum_i m_i v_z,i (the pair forces are antisymmetric and the
-//! hoop term has no z component), and the total energy sum_i m_i (v_i^2 / 2 + e_i) (the pair
-//! loop's energy rate is the pair-symmetric form, and (A3) is the work of (A1)); both are tested
-//! to round-off in a closed system. The r-momentum is not conserved: the hoop stress is an
-//! external force in the r-z plane, as it is for the ring.
+//! Why two forms (tools/rz-stability/ holds the linearised model of the operators): with the
+//! areal form for every pair, a solid's strain rate was not the one the force does work through,
+//! and a stress-free elastic lattice had a mode growing at 0.1 c_L / dx in the innermost ring
+//! (an elastic block under a jet broke down at the axis, and the rock failed along it); the
+//! areal divergence of a stagnation flow (k r / 2, -k z) errs by +0.20 k at r = dx/2. The volume
+//! form is conjugate (no growth in the model) and its divergence errs by -0.005 k in every ring.
+//! For fluids it was measured worse: in `impinging-jet` the fluid's pressure in the innermost
+//! rings at the wall rose to several times the stagnation value (5.7 against 0.06 of it with the
+//! fixed viscosity), and with the volume form's continuity rho_i A_j the spherical Noh shock
+//! over-compressed (plateau 82 against 64). A fluid has no deviator for the conjugacy to act on,
+//! so it keeps the areal form and its known axis error. The remainders: in (A2) a neighbour
+//! weighs mu_j = rho_j A_j where the force's conjugate weighs it rho_i A_j (they agree where
+//! neighbours share a density; the mass weighting keeps a shock's jump); and the hoop rate of the
+//! continuity and of the deviator is the continuum v_r / r, the force's and the energy's
+//! N v_r / r, which differ in the two innermost rings only (N = 0.45, 0.96): the continuum rate
+//! keeps the divergence right to the axis, the factor N a uniform state at rest, and the energy
+//! carries the force's N so that it stays exact.
+//!
+//! What holds exactly: the z-momentum sum_i m_i v_z,i (the pair forces are antisymmetric, the
+//! axis ghosts' forces cancel in z, and the hoop term has no z component), and the total energy
+//! sum_i m_i (v_i^2 / 2 + e_i) ((F2) and (A3) are the work of (F0) and (A0) pair by pair, axis
+//! ghosts included, and the hoop energy is the work of the hoop force); both are tested to
+//! round-off in a closed system, and the work balance of a solid's strain rates against the
+//! force (the sum of m v . a and (m / rho) sigma : D) is tested to round-off, on rings of one
+//! density, up to the stated hoop remainder. The r-momentum is not conserved: the hoop stress is
+//! an external force in the r-z plane, as it is for the ring.
 //!
 //! The axis: a mirror plane r = 0 (free slip) is added to the simulation's mirrors, whose ghosts
 //! are the reflected particles (r -> -r, v_r -> -v_r, sigma_rz -> -sigma_rz, eta kept), the
@@ -123,8 +164,8 @@ impl Geometry {
 }
 
 impl<const D: usize> Simulation<D> {
-    /// The axisymmetric terms (A1)-(A3) of the module notes, added to the pair loop's rates of
-    /// every real particle; nothing in the planar geometry.
+    /// The axisymmetric hoop terms (A1) and the hoop rate of (F1) and (A2) of the module notes,
+    /// added to the pair loop's rates of every real particle; nothing in the planar geometry.
     pub(super) fn add_hoop_terms(&mut self) {
         if self.settings.geometry != Geometry::Axisymmetric {
             return;
@@ -135,9 +176,8 @@ impl<const D: usize> Simulation<D> {
             let rho = p.density_kg_m3[i];
             let r = ring_radius_m(x);
             let v_r = p.velocity_m_s[i][0];
-            let eta = Geometry::Axisymmetric.pair_density(x, rho);
             let hoop_stress = p.deviator_pa[i][(2, 2)] - p.pressure_pa[i];
-            rate.density_rate_kg_m3_s = rho / eta * rate.density_rate_kg_m3_s - rho * v_r / r;
+            rate.density_rate_kg_m3_s -= rho * v_r / r;
             // The hoop term in the pair loop's own discrete 1/r (the radial moment over r, 1 / r
             // in the continuum), so that a uniform stress is in exact equilibrium.
             let inverse_radius = rate.radial_moment / r;
@@ -223,6 +263,107 @@ mod tests {
         }
     }
 
+    proptest! {
+        #![proptest_config(crate::testing::proptest_config(64))]
+        #[test]
+        fn the_strain_rates_do_the_work_of_the_force_up_to_the_hoop_remainder(
+            points in prop::collection::vec(
+                (0.01f64..1.0, 0.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0),
+                2..60,
+            ),
+            rho in 0.5f64..2.0,
+        ) {
+            // Rule: without viscosity, the force's power sum m v . a and the stress power of the
+            // strain rates the materials see, sum (m / rho) sigma : D (D_rr, D_rz, D_zz from the
+            // solid's velocity gradient, D_tt = v_r / r, tr D = -(d rho/dt) / rho from the
+            // continuity), cancel to round-off but for the stated hoop remainder
+            // -sum (m / rho) sigma_tt (N - 1) v_r / r. The areal form this replaced missed by
+            // about 10 % of the scale near the axis. (Changed after a result: the rule was
+            // written for rings of gas and solid of random densities with the volume form for
+            // every pair; that form over-compressed the Noh shock and spoilt the fluid's
+            // stagnation pressure, so fluids keep the areal form and a solid's continuity weighs
+            // by mass, conjugate where neighbours share a density: the rings here are solid and
+            // share one.)
+            let mut p = Particles::default();
+            for &(r, z, vr, vz) in &points {
+                let material = 1;
+                let x = SVector::<f64, 2>::new(r, z);
+                let mass = Geometry::Axisymmetric.cell_mass_kg(&x, rho, 0.1);
+                p.push(x, SVector::<f64, 2>::new(vr, vz), mass, rho, 2.5, material);
+                let last = p.len() - 1;
+                p.deviator_pa[last] = nalgebra::Matrix3::new(
+                    vr, vz, 0.0, vz, -vr - 0.5 * rho, 0.0, 0.0, 0.0, 0.5 * rho,
+                );
+            }
+            let settings = SphSettings {
+                viscosity_alpha: 0.0,
+                viscosity_alpha_min: 0.0,
+                viscosity_beta: 0.0,
+                ..axisymmetric()
+            };
+            let sim = Simulation::new(p, materials(), settings, vec![], vec![]).unwrap();
+            let p = &sim.particles;
+            let (mut sum, mut scale) = (0.0, 0.0);
+            for (i, rate) in sim.rates.iter().enumerate() {
+                let (m, rho, pressure) = (p.mass_kg[i], p.density_kg_m3[i], p.pressure_pa[i]);
+                let (x, v, s) = (&p.position_m[i], &p.velocity_m_s[i], &p.deviator_pa[i]);
+                let force_power = m * v.dot(&rate.acceleration_m_s2);
+                let l = &rate.velocity_gradient_per_s;
+                let hoop_rate = Geometry::hoop_strain_rate(x, v);
+                let deviator_power = s[(0, 0)] * l[(0, 0)]
+                    + s[(0, 1)] * (l[(0, 1)] + l[(1, 0)])
+                    + s[(1, 1)] * l[(1, 1)]
+                    + s[(2, 2)] * hoop_rate;
+                let pressure_power = pressure * rate.density_rate_kg_m3_s / rho;
+                let stress_power = m / rho * (pressure_power + deviator_power);
+                let hoop_stress = s[(2, 2)] - pressure;
+                let remainder = m / rho * hoop_stress * (rate.radial_moment - 1.0) * hoop_rate;
+                sum += force_power + stress_power + remainder;
+                scale += force_power.abs() + stress_power.abs() + remainder.abs();
+            }
+            prop_assert!(sum.abs() <= 1e-12 * scale.max(1e-300), "{sum} vs {scale}");
+        }
+    }
+
+    #[test]
+    fn a_stagnation_flow_has_no_divergence_up_to_the_axis() {
+        // v = (k r / 2, -k z) is divergence-free: d rho/dt = 0. Rule (written before the volume
+        // form was run): |d rho/dt| / (rho k) < 0.01 in every ring of a solid 2h inside the
+        // lattice's free edges, the two innermost included (the lattice's own normalisation errs
+        // by 0.5 %; the areal form, which fluids keep, gives +0.20 in the innermost ring). A
+        // free-slip wall at z = 0 continues the field exactly.
+        let (dx, n, k) = (0.05, 16, 0.1);
+        let mut p = Particles::default();
+        for a in 0..n {
+            for b in 0..n {
+                let x = SVector::<f64, 2>::new((a as f64 + 0.5) * dx, (b as f64 + 0.5) * dx);
+                let v = SVector::<f64, 2>::new(0.5 * k * x[0], -k * x[1]);
+                let mass = Geometry::Axisymmetric.cell_mass_kg(&x, 1.0, dx);
+                p.push(x, v, mass, 1.0, 2.5, 1);
+            }
+        }
+        let wall = crate::sph::boundary::MirrorPlane {
+            axis: 1,
+            position_m: 0.0,
+            material_above: true,
+            kind: crate::sph::boundary::MirrorKind::FreeSlip,
+        };
+        let sim = Simulation::new(p, materials(), axisymmetric(), vec![wall], vec![]).unwrap();
+        let reach = 2.0 * 1.3 * dx;
+        let edge = n as f64 * dx - reach;
+        let (mut innermost, mut checked) = (0, 0);
+        for (i, x) in sim.particles.position_m.iter().enumerate() {
+            if x[0] > edge || x[1] > edge {
+                continue;
+            }
+            let rate = sim.rates[i].density_rate_kg_m3_s / (sim.particles.density_kg_m3[i] * k);
+            assert!(rate.abs() < 0.01, "ring r = {} dx: {rate}", x[0] / dx);
+            checked += 1;
+            innermost += usize::from(x[0] < 2.0 * dx);
+        }
+        assert!(checked > 80 && innermost > 15, "{checked} {innermost}");
+    }
+
     #[test]
     fn an_axisymmetric_run_is_bitwise_identical_on_one_and_two_threads() {
         // Gas converging on the axis above an elastic solid: every field after 20 steps.
@@ -305,7 +446,7 @@ mod tests {
         // v_r = k r, v_z = 0 in a solid cylinder: d rho/dt = -rho (dv_r/dr + v_r/r) = -2 k rho
         // and the deviator rate 2 G dev(diag(k, 0, k)). The planar kernel sums of the r-z
         // plane give dv_r/dr times the lattice's gradient normalisation N (computed below),
-        // and the areal weighting m_j / eta_i makes the sum that of the linear field r v_r;
+        // the volume form's areas A_j weighting the sum;
         // checked on the particles more than 2h from the axis and from the free surfaces.
         let (dx, n, k) = (0.05, 20, 0.1);
         let mut p = Particles::default();

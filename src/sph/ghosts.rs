@@ -1,8 +1,8 @@
-//! The pair loop's fields: the real particles with their stress over rho^2 and artificial
+//! The pair loop's fields: the real particles with their stress term and artificial
 //! stress, then the ghosts each mirror plane makes of them (a plane mirrors the ghosts of the
 //! planes before it too, so the corner between two planes is filled). In the axisymmetric
 //! geometry the density the pair loop sums is the areal density eta = 2 pi r rho and the stress
-//! term sigma / (rho eta) (`super::geometry`).
+//! term sigma / rho (`super::geometry`).
 
 use super::geometry::{ring_radius_m, Geometry};
 use super::solver::Simulation;
@@ -69,14 +69,20 @@ impl<const D: usize> Simulation<D> {
                 .iter()
                 .map(|&m| self.materials[m as usize].shear_modulus_pa() > 0.0),
         );
-        f.stress_over_rho2.clear();
-        f.stress_over_rho2.extend((0..n).map(|i| {
+        f.stress_term.clear();
+        f.stress_term.extend((0..n).map(|i| {
             let mut s: SMatrix<f64, D, D> = p.deviator_pa[i].fixed_view::<D, D>(0, 0).into_owned();
             for d in 0..D {
                 s[(d, d)] -= p.pressure_pa[i];
             }
-            s / (p.density_kg_m3[i] * f.density_kg_m3[i])
+            match geometry {
+                Geometry::Planar => s / (p.density_kg_m3[i] * p.density_kg_m3[i]),
+                Geometry::Axisymmetric => s / p.density_kg_m3[i],
+            }
         }));
+        f.pressure_over_rho.clear();
+        f.pressure_over_rho
+            .extend((0..n).map(|i| p.pressure_pa[i] / p.density_kg_m3[i]));
         f.artificial_stress = artificial;
         let h_max = p.smoothing_length_m.iter().fold(0.0f64, |a, &b| a.max(b));
         let reach = SUPPORT_OVER_H * h_max;
@@ -91,8 +97,8 @@ impl<const D: usize> Simulation<D> {
                 }
                 let position = plane.reflect_position(&f.position_m[k]);
                 // An axisymmetric ghost off the axis and the z-planes (a plane r = const) is a
-                // ring of another radius: its mass and areal density scale with r, its
-                // sigma / (rho eta) inversely. The axis and the z-planes keep r: scale 1.
+                // ring of another radius: its mass, areal density and R / (rho eta) scale with
+                // r. The axis and the z-planes keep r: scale 1.
                 let ring = match geometry {
                     Geometry::Planar => 1.0,
                     Geometry::Axisymmetric => {
@@ -109,8 +115,9 @@ impl<const D: usize> Simulation<D> {
                 f.viscosity_alpha.push(f.viscosity_alpha[k]);
                 f.material.push(f.material[k]);
                 f.solid.push(f.solid[k]);
-                f.stress_over_rho2
-                    .push(plane.reflect_tensor(&f.stress_over_rho2[k]) / ring);
+                // sigma / rho is intensive: a ring of another radius has the same.
+                f.stress_term.push(plane.reflect_tensor(&f.stress_term[k]));
+                f.pressure_over_rho.push(f.pressure_over_rho[k]);
                 f.artificial_stress
                     .push(plane.reflect_tensor(&f.artificial_stress[k]) / ring);
             }

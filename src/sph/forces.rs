@@ -11,9 +11,11 @@
 //! - L_i        = sum_j (m_j / rho_j) (v_j - v_i) (x) grad_i W_ij   (same-material neighbours)
 //!
 //! The energy rate is the pair-symmetric form, so total energy is conserved pair by pair. In
-//! the axisymmetric geometry (`super::geometry`) two rings of one fluid keep that form on the
-//! areal density (F0-F2), and every other pair takes the volume form with its one-sided stress
-//! power (A0-A3); the viscosity and the artificial stress keep the pair-symmetric form.
+//! the axisymmetric geometry (`super::geometry`) the force and energy of two rings of one fluid
+//! keep that form on the areal density (F0, F2), and every other pair takes the volume form
+//! with its one-sided stress power (A0, A3); the viscosity and the artificial stress keep the
+//! pair-symmetric form. The continuity there depends on the particle: a fluid's is (F1) and a
+//! solid's (A2), over all neighbours.
 //! Pi_ij is Monaghan's viscosity (alpha, beta) with alpha_ij the mean of the two particles'
 //! alphas (the fixed `viscosity_alpha`, or the switch's, `super::viscosity_switch`) and beta
 //! scaled with it; W_ij uses h_ij = (h_i + h_j)/2.
@@ -56,7 +58,8 @@ pub struct PairFields<const D: usize> {
     pub velocity_m_s: Vec<SVector<f64, D>>,
     /// Mass [kg].
     pub mass_kg: Vec<f64>,
-    /// Density [kg/m^3].
+    /// The density the pair loop sums: rho [kg/m^3], or in r-z the areal density
+    /// eta = 2 pi r rho [kg/m^2].
     pub density_kg_m3: Vec<f64>,
     /// Smoothing length h [m].
     pub smoothing_length_m: Vec<f64>,
@@ -69,7 +72,8 @@ pub struct PairFields<const D: usize> {
     /// The pressure term p / rho [Pa m^3/kg], which axisymmetric pairs of two materials
     /// exchange instead of the stress term.
     pub pressure_over_rho: Vec<f64>,
-    /// Artificial stress R / rho^2, zero unless switched on.
+    /// Artificial stress R / (rho rho_pair), rho_pair the summed density above; zero unless
+    /// switched on.
     pub artificial_stress: Vec<SMatrix<f64, D, D>>,
     /// The alpha of the artificial viscosity the pair loop uses (fixed, or the switch's
     /// alpha times its shear limiter) [-].
@@ -208,23 +212,18 @@ fn particle_rates<const D: usize>(
         let vij = vi - f.velocity_m_s[j];
         let mj = f.mass_kg[j];
         let rho_j = f.density_kg_m3[j];
-        // The continuity sum_j m_j v_ij . grad W; in r-z m_j over 2 pi r_i for a fluid (the
-        // areal form), over 2 pi |r_j| for a solid (A2; the hoop rate is added per particle).
+        // The continuity sum_j m_j v_ij . grad W; in r-z (F1) and (A2): a neighbour of the same
+        // material by m_j / (2 pi r_i) for a fluid i, m_j / (2 pi |r_j|) for a solid i, one of
+        // another material by rho_i A_j (the hoop rate is added per particle).
         let same_material = f.material[j] == f.material[i];
-        let continuity_weight = if axisymmetric {
-            let radius_j = ring_radius_m(&f.position_m[j]);
-            let per_radius = if same_material {
-                mj / (TAU * radius_j)
-            } else {
-                rho_true_i * mj / rho_j
-            };
-            if f.solid[i] {
-                per_radius
-            } else {
-                per_radius * radius_j / xi[0]
-            }
-        } else {
+        let continuity_weight = if !axisymmetric {
             mj
+        } else if !same_material {
+            rho_true_i * mj / rho_j
+        } else if f.solid[i] {
+            mj / (TAU * ring_radius_m(&f.position_m[j]))
+        } else {
+            mj / (TAU * xi[0])
         };
         out.density_rate_kg_m3_s += continuity_weight * vij.dot(&grad);
         let approach = vij.dot(&r);

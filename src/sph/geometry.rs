@@ -15,9 +15,9 @@
 //!
 //! - (F0) dv_i/dt = sum_j m_j (T_i / eta_i + T_j / eta_j) grad_i W_ij + viscosity, the estimate of
 //!   (1/eta) div(2 pi r sigma) = (1/rho) div_rz(sigma) + sigma e_r / (rho r);
-//! - (F1) d rho_i/dt = sum_j mu_j (|r_j| / r_i) v_ij . grad_i W_ij - rho_i v_r,i / r_i: for
-//!   neighbours of its own fluid (mu_j = m_j / (2 pi |r_j|)) the rate of the areal summation over
-//!   2 pi r_i, and the hoop rate (mu_j as in (A2) below);
+//! - (F1) d rho_i/dt = sum_j m_j / (2 pi r_i) v_ij . grad_i W_ij - rho_i v_r,i / r_i over the
+//!   neighbours of its own fluid, the rate of the areal summation over 2 pi r_i, and the hoop
+//!   rate; a neighbour of another material counts as in (A2) below;
 //! - (F2) de_i/dt = -1/2 sum_j m_j v_ij . (T_i / eta_i + T_j / eta_j) grad_i W_ij, pair-symmetric.
 //!
 //! Every other pair (a solid with its own material, and any two materials): the volume form
@@ -33,11 +33,12 @@
 //!   of the same material: the rate of the planar summation sum_j mu_j W_ij (rho is even across
 //!   the axis, so this sum has no kink there), and the hoop rate. A neighbour of another
 //!   material counts by its area, mu_j = rho_i A_j (the multiphase continuity of Colagrossi &
-//!   Landrini): weighed by its mass, the rock's motion drove the water's density at the contact
-//!   on the axis beyond its EOS (`impinging-jet`, elastic block). A fluid ring takes (F1) from
-//!   all of its neighbours;
+//!   Landrini), the weight the pressure work of (A3) is conjugate to: weighed by its mass, the
+//!   rock's motion drove the water's density at the contact on the axis beyond its EOS
+//!   (`impinging-jet`, elastic block);
 //! - (A3) de_i/dt = -sum_j A_j v_ij . (T~_i grad_i W_ij), the stress power (sigma_i / rho_i) : D_i
-//!   of the strain rate the force is conjugate to, one-sided.
+//!   of the strain rate the force is conjugate to, one-sided (the viscosity and the artificial
+//!   stress add their pair-symmetric shares, as in (F2)).
 //!
 //! For both, the hoop terms per particle:
 //!
@@ -71,7 +72,8 @@
 //! continuity and of the deviator is the continuum v_r / r, the force's and the energy's
 //! N v_r / r, which differ in the two innermost rings only (N = 0.45, 0.96): the continuum rate
 //! keeps the divergence right to the axis, the factor N a uniform state at rest, and the energy
-//! carries the force's N so that it stays exact.
+//! carries the force's N so that it stays exact. With the kernel-gradient correction switched
+//! on, the solid's corrected L is no longer the (A3) conjugate; conservation holds still.
 //!
 //! What holds exactly: the z-momentum sum_i m_i v_z,i (the pair forces are antisymmetric, the
 //! axis ghosts' forces cancel in z, and the hoop term has no z component), and the total energy

@@ -97,8 +97,8 @@ impl<const D: usize> Simulation<D> {
                 }
                 let position = plane.reflect_position(&f.position_m[k]);
                 // An axisymmetric ghost off the axis and the z-planes (a plane r = const) is a
-                // ring of another radius: its mass, areal density and R / (rho eta) scale with
-                // r. The axis and the z-planes keep r: scale 1.
+                // ring of another radius: its mass and areal density scale with r, its
+                // R / (rho eta) inversely. The axis and the z-planes keep r: scale 1.
                 let ring = match geometry {
                     Geometry::Planar => 1.0,
                     Geometry::Axisymmetric => {

@@ -6,6 +6,21 @@ use common::{run as rockjet, scene_file};
 
 use common::TINY_SCENE as TINY;
 
+/// Writes `text` as scene `name` and runs `rockjet run` on it into a folder `out` beside it,
+/// with `extra` arguments; the run's output and that folder.
+fn run_scene(name: &str, text: &str, extra: &[&str]) -> (std::process::Output, std::path::PathBuf) {
+    let path = scene_file(name, text);
+    let out_dir = path.parent().unwrap().join("out");
+    let mut args = vec![
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    (rockjet(&args), out_dir)
+}
+
 #[test]
 fn check_refuses_an_unknown_key_naming_it_and_a_scene_too_big() {
     let path = scene_file(
@@ -30,14 +45,7 @@ fn check_refuses_an_unknown_key_naming_it_and_a_scene_too_big() {
 
 #[test]
 fn run_writes_the_time_series_and_vtu_snapshots_with_their_arrays() {
-    let path = scene_file("run", TINY);
-    let out_dir = path.parent().unwrap().join("out");
-    let out = rockjet(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
+    let (out, out_dir) = run_scene("run", TINY, &[]);
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -67,14 +75,7 @@ fn run_writes_the_time_series_and_vtu_snapshots_with_their_arrays() {
 
 #[test]
 fn a_run_logged_to_a_file_shows_a_line_at_each_5_percent() {
-    let path = scene_file("progress", &common::tiny_scene(20.0, 10.0));
-    let out_dir = path.parent().unwrap().join("out");
-    let out = rockjet(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
+    let (out, _) = run_scene("progress", &common::tiny_scene(20.0, 10.0), &[]);
     assert_eq!(out.status.code(), Some(0));
     let log = String::from_utf8_lossy(&out.stderr);
     let lines: Vec<&str> = log.lines().filter(|l| l.contains(" % t = ")).collect();
@@ -90,15 +91,7 @@ fn a_run_logged_to_a_file_shows_a_line_at_each_5_percent() {
 
 #[test]
 fn run_animate_writes_a_gif_with_a_frame_per_output() {
-    let path = scene_file("animate", &common::tiny_scene(20.0, 10.0));
-    let out_dir = path.parent().unwrap().join("out");
-    let out = rockjet(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-        "--animate",
-    ]);
+    let (out, out_dir) = run_scene("animate", &common::tiny_scene(20.0, 10.0), &["--animate"]);
     assert_eq!(
         out.status.code(),
         Some(0),

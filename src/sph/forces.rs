@@ -242,7 +242,7 @@ fn particle_rates<const D: usize>(
             pi = (-alpha * c_mean * mu + beta * mu * mu) / rho_mean;
             out.max_viscous_mu_m_s = out.max_viscous_mu_m_s.max(-mu);
         }
-        if diffusing && f.material[j] == f.material[i] {
+        if diffusing && same_material {
             let rho_true_j = settings.geometry.volume_density(&f.position_m[j], rho_j);
             out.density_rate_kg_m3_s += 2.0
                 * settings.density_diffusion
@@ -297,7 +297,7 @@ fn particle_rates<const D: usize>(
             out.acceleration_m_s2 += traction_i * area_j + t_j * grad * (mj / rho_i);
             out.energy_rate_w_kg -= area_j * vij.dot(&traction_i);
         }
-        if gradient_wanted && f.material[j] == f.material[i] {
+        if gradient_wanted && same_material {
             let volume = mj / rho_j;
             out.velocity_gradient_per_s -= (vij * volume) * grad.transpose();
             if settings.gradient_correction {

@@ -37,11 +37,11 @@
 //! exact gradient even at a free surface. It corrects the strain rate only, which keeps the
 //! momentum and energy equations pair-symmetric and conservative.
 //!
-//! Each particle gathers over its neighbours in the grid's fixed order and writes only its own
-//! rates: the result does not depend on the number of threads.
+//! Each pair is evaluated once and adds to both its particles' sums in an order the cell grid
+//! fixes (`CellGrid::for_each_pair`): the result does not depend on the number of threads.
 
 use super::geometry::{ring_radius_m, Geometry};
-use super::neighbours::CellGrid;
+use super::neighbours::{CellGrid, PairSum};
 use super::settings::{SphSettings, ViscosityForm};
 use super::vec_bytes;
 use crate::kernel::{Kernel, KernelKind, SUPPORT_OVER_H};
@@ -49,42 +49,51 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use std::f64::consts::TAU;
 
-/// The fields the pair loop reads, for real particles followed by ghosts.
+/// The fields the pair loop reads, for real particles followed by ghosts: the positions on
+/// their own (the neighbour search reads only them), the rest of a particle together, so that
+/// a neighbour's fields come in a few cache lines.
 #[derive(Debug, Clone, Default)]
 pub struct PairFields<const D: usize> {
     /// Position [m].
     pub position_m: Vec<SVector<f64, D>>,
+    /// The other fields, one entry per position.
+    pub particle: Vec<PairParticle<D>>,
+    /// Artificial stress R / (rho rho_pair), rho_pair the summed density of `PairParticle`, one
+    /// per position; empty unless switched on.
+    pub artificial_stress: Vec<SMatrix<f64, D, D>>,
+}
+
+/// One particle's fields in the pair loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairParticle<const D: usize> {
     /// Velocity [m/s].
-    pub velocity_m_s: Vec<SVector<f64, D>>,
-    /// Mass [kg].
-    pub mass_kg: Vec<f64>,
-    /// The density the pair loop sums: rho [kg/m^3], or in r-z the areal density
-    /// eta = 2 pi r rho [kg/m^2].
-    pub density_kg_m3: Vec<f64>,
-    /// Smoothing length h [m].
-    pub smoothing_length_m: Vec<f64>,
-    /// Sound speed [m/s].
-    pub sound_speed_m_s: Vec<f64>,
+    pub velocity_m_s: SVector<f64, D>,
     /// The stress term T of the momentum equation: sigma / rho^2 in the planar geometry
     /// [Pa m^6/kg^2], sigma / rho in the axisymmetric one [Pa m^3/kg] (D x D block of the
     /// Cauchy stress).
-    pub stress_term: Vec<SMatrix<f64, D, D>>,
+    pub stress_term: SMatrix<f64, D, D>,
+    /// Mass [kg].
+    pub mass_kg: f64,
+    /// The density the pair loop sums: rho [kg/m^3], or in r-z the areal density
+    /// eta = 2 pi r rho [kg/m^2].
+    pub density_kg_m3: f64,
+    /// Smoothing length h [m].
+    pub smoothing_length_m: f64,
+    /// Sound speed [m/s].
+    pub sound_speed_m_s: f64,
     /// The pressure term p / rho [Pa m^3/kg], which axisymmetric pairs of two materials
     /// exchange instead of the stress term.
-    pub pressure_over_rho: Vec<f64>,
-    /// Artificial stress R / (rho rho_pair), rho_pair the summed density above; zero unless
-    /// switched on.
-    pub artificial_stress: Vec<SMatrix<f64, D, D>>,
+    pub pressure_over_rho: f64,
     /// The alpha of the artificial viscosity the pair loop uses (fixed, or the switch's
     /// alpha times its shear limiter) [-].
-    pub viscosity_alpha: Vec<f64>,
+    pub viscosity_alpha: f64,
     /// Material id.
-    pub material: Vec<u16>,
+    pub material: u16,
     /// Whether the particle's material carries deviatoric stress.
-    pub solid: Vec<bool>,
+    pub solid: bool,
     /// Whether the particle is a solid cracked through (`MaterialModel::cracked`): a pair of
     /// solids with a cracked member is a crack face, which meets in compression only.
-    pub cracked: Vec<bool>,
+    pub cracked: bool,
 }
 
 impl<const D: usize> PairFields<D> {
@@ -100,19 +109,35 @@ impl<const D: usize> PairFields<D> {
 
     /// Heap memory of the arrays [bytes].
     pub fn heap_bytes(&self) -> usize {
-        vec_bytes(&self.position_m)
-            + vec_bytes(&self.velocity_m_s)
-            + vec_bytes(&self.mass_kg)
-            + vec_bytes(&self.density_kg_m3)
-            + vec_bytes(&self.smoothing_length_m)
-            + vec_bytes(&self.sound_speed_m_s)
-            + vec_bytes(&self.stress_term)
-            + vec_bytes(&self.pressure_over_rho)
-            + vec_bytes(&self.artificial_stress)
-            + vec_bytes(&self.viscosity_alpha)
-            + vec_bytes(&self.material)
-            + vec_bytes(&self.solid)
-            + vec_bytes(&self.cracked)
+        vec_bytes(&self.position_m) + vec_bytes(&self.particle) + vec_bytes(&self.artificial_stress)
+    }
+
+    /// The cell grid of the positions for the largest smoothing length's kernel support.
+    fn grid(&self) -> CellGrid<D> {
+        let h_max = self
+            .particle
+            .iter()
+            .fold(0.0f64, |a, p| a.max(p.smoothing_length_m));
+        CellGrid::build(&self.position_m, SUPPORT_OVER_H * h_max)
+    }
+
+    /// Appends an entry.
+    pub fn push(
+        &mut self,
+        position_m: SVector<f64, D>,
+        particle: PairParticle<D>,
+        artificial_stress: Option<SMatrix<f64, D, D>>,
+    ) {
+        self.position_m.push(position_m);
+        self.particle.push(particle);
+        self.artificial_stress.extend(artificial_stress);
+    }
+
+    /// Removes every entry, keeping the memory.
+    pub fn clear(&mut self) {
+        self.position_m.clear();
+        self.particle.clear();
+        self.artificial_stress.clear();
     }
 }
 
@@ -155,191 +180,313 @@ impl<const D: usize> Default for Rates<D> {
 /// n = 4 with the kernel ratio at the mean spacing).
 const ARTIFICIAL_STRESS_EXPONENT: f64 = 4.0;
 
+/// A particle's pair sums: its rates and, for the kernel-gradient correction, the moment matrix.
+#[derive(Debug, Clone, Copy)]
+struct PairSums<const D: usize> {
+    rates: Rates<D>,
+    moment: SMatrix<f64, D, D>,
+}
+
+impl<const D: usize> PairSum for PairSums<D> {
+    fn merge(&mut self, other: &Self) {
+        let (a, b) = (&mut self.rates, &other.rates);
+        a.acceleration_m_s2 += b.acceleration_m_s2;
+        a.density_rate_kg_m3_s += b.density_rate_kg_m3_s;
+        a.energy_rate_w_kg += b.energy_rate_w_kg;
+        a.velocity_gradient_per_s += b.velocity_gradient_per_s;
+        a.xsph_m_s += b.xsph_m_s;
+        a.max_viscous_mu_m_s = a.max_viscous_mu_m_s.max(b.max_viscous_mu_m_s);
+        a.radial_moment += b.radial_moment;
+        self.moment += other.moment;
+    }
+}
+
+impl<const D: usize> Default for PairSums<D> {
+    fn default() -> Self {
+        Self {
+            rates: Rates::default(),
+            moment: SMatrix::zeros(),
+        }
+    }
+}
+
+/// What a pair's two sides share, computed once and seen from its first particle i: every
+/// vector here changes sign when seen from j (r, grad_i W_ij = -grad_j W_ji, v_ij, the
+/// symmetric pair force and the tractions), every scalar and outer product does not.
+struct PairTerms<const D: usize> {
+    r: SVector<f64, D>,
+    r2: f64,
+    h: f64,
+    grad: SVector<f64, D>,
+    vij: SVector<f64, D>,
+    /// v_ij . r_ij [m^2/s]: negative while the pair approaches.
+    approach: f64,
+    c_mean: f64,
+    /// -mu_ij while the pair approaches, else 0 [m/s].
+    viscous_mu_m_s: f64,
+    crack_face: bool,
+    same_material: bool,
+    /// The pair tensor's symmetric part (stresses and viscosity) times grad_i W_ij.
+    force: SVector<f64, D>,
+    /// The r-z volume form's tractions T_i grad_i W_ij and T_j grad_i W_ij (A0), else zero.
+    tractions: [SVector<f64, D>; 2],
+    /// v_ij (x) grad_i W_ij, where a side takes the velocity gradient, else zero.
+    velocity_outer: SMatrix<f64, D, D>,
+    /// W_ij where the XSPH correction or the artificial stress needs it.
+    w: f64,
+}
+
 /// Rates of the first `real` particles of `fields`; the rest are ghosts, read but not updated.
+/// Each pair is evaluated once (`CellGrid::for_each_pair`): its shared terms, then each real
+/// side's share of them.
 pub fn compute_rates<const D: usize>(
     fields: &PairFields<D>,
     real: usize,
     settings: &SphSettings,
     rates: &mut Vec<Rates<D>>,
 ) {
-    let h_max = fields
-        .smoothing_length_m
-        .iter()
-        .fold(0.0f64, |a, &b| a.max(b));
-    let grid = CellGrid::build(&fields.position_m, SUPPORT_OVER_H * h_max);
+    let grid = fields.grid();
+    let mut sums = vec![PairSums::<D>::default(); fields.len()];
+    grid.for_each_pair(
+        &mut sums,
+        |i, j| {
+            if i >= real && j >= real {
+                return None;
+            }
+            pair_terms(i, j, fields, settings)
+        },
+        |i, j, pair, sum_i, sum_j| {
+            if i < real {
+                add_side(i, j, 1.0, pair, fields, settings, sum_i);
+            }
+            if j < real {
+                add_side(j, i, -1.0, pair, fields, settings, sum_j);
+            }
+        },
+    );
     rates.resize(real, Rates::default());
     rates
         .par_iter_mut()
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, out)| *out = particle_rates(i, fields, &grid, settings));
+        .for_each(|(i, out)| *out = finish(i, &sums[grid.rank(i)], fields, settings));
 }
 
+/// Whether particle k takes the velocity gradient: solids for their stress, switched fluids
+/// for the switch.
 #[inline]
-fn particle_rates<const D: usize>(
+fn wants_gradient<const D: usize>(p: &PairParticle<D>, settings: &SphSettings) -> bool {
+    p.solid || settings.viscosity == ViscosityForm::Switch
+}
+
+/// The shared terms of pair (i, j), or None beyond the kernel's support.
+#[inline(always)]
+fn pair_terms<const D: usize>(
     i: usize,
+    j: usize,
     f: &PairFields<D>,
-    grid: &CellGrid<D>,
+    settings: &SphSettings,
+) -> Option<PairTerms<D>> {
+    let r = f.position_m[i] - f.position_m[j];
+    let r2 = r.norm_squared();
+    let (p_i, p_j) = (&f.particle[i], &f.particle[j]);
+    let h = 0.5 * (p_i.smoothing_length_m + p_j.smoothing_length_m);
+    let support = SUPPORT_OVER_H * h;
+    if r2 >= support * support || r2 == 0.0 {
+        return None;
+    }
+    let kernel = settings.kernel;
+    let grad = kernel.grad_w_at_distance(&r, r2.sqrt(), h);
+    let vij = p_i.velocity_m_s - p_j.velocity_m_s;
+    let approach = vij.dot(&r);
+    let (rho_i, rho_j) = (p_i.density_kg_m3, p_j.density_kg_m3);
+    let c_mean = 0.5 * (p_i.sound_speed_m_s + p_j.sound_speed_m_s);
+    let (mut pi, mut viscous_mu_m_s) = (0.0, 0.0);
+    if approach < 0.0 {
+        let mu = h * approach / (r2 + 0.01 * h * h);
+        let rho_mean = 0.5 * (rho_i + rho_j);
+        let alpha = 0.5 * (p_i.viscosity_alpha + p_j.viscosity_alpha);
+        // beta follows alpha's share of the fixed value (exactly beta in the fixed form).
+        let beta = if settings.viscosity_alpha > 0.0 {
+            settings.viscosity_beta * (alpha / settings.viscosity_alpha)
+        } else {
+            settings.viscosity_beta
+        };
+        pi = (-alpha * c_mean * mu + beta * mu * mu) / rho_mean;
+        viscous_mu_m_s = -mu;
+    }
+    // A crack face (two solids, one cracked through) is a contact: it transmits pressure,
+    // never tension, and the intact side's strain does not see the debris moving away
+    // (without this the kernel spreads a crack's opening over the particles next to it).
+    let crack_face = p_i.solid && p_j.solid && (p_i.cracked || p_j.cracked);
+    let same_material = p_j.material == p_i.material;
+    let same_body = same_material && !crack_face;
+    let axisymmetric = settings.geometry == Geometry::Axisymmetric;
+    // The pair tensor: the planar stresses, or the r-z stresses of two rings of one fluid
+    // in the areal form (F0), and the viscosity, with the pair-symmetric energy split; other
+    // r-z pairs follow in the volume form (A0).
+    let areal_pair = same_material && !p_i.solid && !p_j.solid;
+    let mut tensor = match (axisymmetric, areal_pair) {
+        (false, _) if crack_face => {
+            // p / rho^2 of each side, compression only; planar pair densities are rho.
+            let compression = |k: usize| f.particle[k].pressure_over_rho.max(0.0) / f.particle[k].density_kg_m3;
+            SMatrix::<f64, D, D>::identity() * -(compression(i) + compression(j))
+        }
+        (false, _) => p_i.stress_term + p_j.stress_term,
+        (true, true) => p_i.stress_term / rho_i + p_j.stress_term / rho_j,
+        (true, false) => SMatrix::<f64, D, D>::zeros(),
+    };
+    for d in 0..D {
+        tensor[(d, d)] -= pi;
+    }
+    let mut tractions = [SVector::<f64, D>::zeros(); 2];
+    if axisymmetric && !areal_pair {
+        // (A0): m_j (T_i / eta_j + T_j / eta_i) grad W, T = sigma / rho, whose stress power
+        // is one-sided (A3); two materials (and crack faces) exchange their pressures only.
+        let pressure = |k: usize| {
+            let p = f.particle[k].pressure_over_rho;
+            SMatrix::<f64, D, D>::identity() * -(if crack_face { p.max(0.0) } else { p })
+        };
+        for (traction, k) in tractions.iter_mut().zip([i, j]) {
+            let t = if same_body { f.particle[k].stress_term } else { pressure(k) };
+            *traction = t * grad;
+        }
+    }
+    let gradient_wanted =
+        same_body && (wants_gradient(p_i, settings) || wants_gradient(p_j, settings));
+    let velocity_outer = if gradient_wanted {
+        vij * grad.transpose()
+    } else {
+        SMatrix::zeros()
+    };
+    let w = if settings.xsph_epsilon > 0.0 || settings.artificial_stress_epsilon > 0.0 {
+        kernel.w(&r, h)
+    } else {
+        0.0
+    };
+    Some(PairTerms {
+        r,
+        r2,
+        h,
+        grad,
+        vij,
+        approach,
+        c_mean,
+        viscous_mu_m_s,
+        crack_face,
+        same_material,
+        force: tensor * grad,
+        tractions,
+        velocity_outer,
+        w,
+    })
+}
+
+/// Adds neighbour j's share of `pair` to particle i's sums; `sign` is +1 where i is the
+/// pair's first particle and -1 where it is the second (the odd terms change sign).
+#[inline(always)]
+fn add_side<const D: usize>(
+    i: usize,
+    j: usize,
+    sign: f64,
+    pair: &PairTerms<D>,
+    f: &PairFields<D>,
+    settings: &SphSettings,
+    sums: &mut PairSums<D>,
+) {
+    let out = &mut sums.rates;
+    let (p_i, p_j) = (&f.particle[i], &f.particle[j]);
+    let xi = f.position_m[i];
+    let rho_i = p_i.density_kg_m3;
+    let axisymmetric = settings.geometry == Geometry::Axisymmetric;
+    let (grad, vij) = (pair.grad * sign, pair.vij * sign);
+    let mj = p_j.mass_kg;
+    let rho_j = p_j.density_kg_m3;
+    let area_j = mj / rho_j;
+    let same_body = pair.same_material && !pair.crack_face;
+    // The continuity sum_j m_j v_ij . grad W; in r-z (F1) and (A2): a neighbour of the same
+    // material by m_j / (2 pi r_i) for a fluid i, m_j / (2 pi |r_j|) for a solid i, one of
+    // another material (or across a crack face) by rho_i A_j (the hoop rate is added per
+    // particle). A crack face counts while it closes or while i is still compressed (so a
+    // face that opens lets i relax to zero pressure, never into tension): without the
+    // second condition an opening face kept its compression and pushed on, pumping energy
+    // into debris (`jet-temperature-sweep`: energy error 2.7 %, a splash past CO2's range).
+    let opening_face = pair.crack_face && pair.approach >= 0.0 && p_i.pressure_over_rho <= 0.0;
+    let continuity_weight = if opening_face {
+        0.0
+    } else if !axisymmetric {
+        mj
+    } else if !same_body {
+        settings.geometry.volume_density(&xi, rho_i) * area_j
+    } else if p_i.solid {
+        mj / (TAU * ring_radius_m(&f.position_m[j]))
+    } else {
+        mj / (TAU * xi[0])
+    };
+    // v_ij . grad_i W_ij is even under the swap.
+    out.density_rate_kg_m3_s += continuity_weight * pair.vij.dot(&pair.grad);
+    out.max_viscous_mu_m_s = out.max_viscous_mu_m_s.max(pair.viscous_mu_m_s);
+    if settings.density_diffusion > 0.0 && !p_i.solid && pair.same_material {
+        let rho_true_i = settings.geometry.volume_density(&xi, rho_i);
+        let rho_true_j = settings.geometry.volume_density(&f.position_m[j], rho_j);
+        out.density_rate_kg_m3_s += 2.0
+            * settings.density_diffusion
+            * pair.h
+            * pair.c_mean
+            * (rho_true_j - rho_true_i)
+            * (-pair.r.dot(&pair.grad))
+            / pair.r2
+            * area_j;
+    }
+    let mut force = pair.force * sign;
+    if settings.artificial_stress_epsilon > 0.0 && !pair.crack_face {
+        // f_ij^n with the spacing of j's area, as Gray et al. (2001) take it per particle.
+        let mut at_spacing = SVector::<f64, D>::zeros();
+        at_spacing[0] = area_j.powf(1.0 / D as f64);
+        let ratio = pair.w / settings.kernel.w(&at_spacing, pair.h);
+        force += (f.artificial_stress[i] + f.artificial_stress[j])
+            * ratio.powf(ARTIFICIAL_STRESS_EXPONENT)
+            * grad;
+    }
+    out.acceleration_m_s2 += force * mj;
+    out.energy_rate_w_kg -= 0.5 * mj * vij.dot(&force);
+    if axisymmetric {
+        // |r_j|: an axis ghost is the ring itself, its mass that of radius |r_j|, as the pair
+        // sums see it; so a uniform stress balances up to the axis.
+        let radial_offset = ring_radius_m(&f.position_m[j]) - xi[0];
+        out.radial_moment += area_j * radial_offset * grad[0];
+        let (first, second) = (pair.tractions[0] * sign, pair.tractions[1] * sign);
+        let (traction_i, traction_j) = if sign > 0.0 {
+            (first, second)
+        } else {
+            (second, first)
+        };
+        out.acceleration_m_s2 += traction_i * area_j + traction_j * (mj / rho_i);
+        out.energy_rate_w_kg -= area_j * vij.dot(&traction_i);
+    }
+    if same_body && wants_gradient(p_i, settings) {
+        // v_ij (x) grad_i W_ij is even under the swap, as is grad_i W_ij (x) r_ij.
+        out.velocity_gradient_per_s -= pair.velocity_outer * area_j;
+        if settings.gradient_correction {
+            sums.moment -= (pair.grad * area_j) * pair.r.transpose();
+        }
+    }
+    if settings.xsph_epsilon > 0.0 {
+        out.xsph_m_s -= vij * (settings.xsph_epsilon * mj / (0.5 * (rho_i + rho_j)) * pair.w);
+    }
+}
+
+/// Particle i's rates from its pair sums: the velocity gradient corrected when asked for.
+fn finish<const D: usize>(
+    i: usize,
+    sums: &PairSums<D>,
+    f: &PairFields<D>,
     settings: &SphSettings,
 ) -> Rates<D> {
-    let kernel = settings.kernel;
-    let xi = f.position_m[i];
-    let vi = f.velocity_m_s[i];
-    let hi = f.smoothing_length_m[i];
-    let (rho_i, c_i) = (f.density_kg_m3[i], f.sound_speed_m_s[i]);
-    let (stress_i, r_i) = (f.stress_term[i], f.artificial_stress[i]);
-    // Solids need the velocity gradient for their stress, switched fluids for the switch.
-    let switched = settings.viscosity == ViscosityForm::Switch;
-    let gradient_wanted = f.solid[i] || switched;
-    let axisymmetric = settings.geometry == Geometry::Axisymmetric;
-    let alpha_i = f.viscosity_alpha[i];
-    let diffusing = settings.density_diffusion > 0.0 && !f.solid[i];
-    let rho_true_i = settings.geometry.volume_density(&xi, rho_i);
-    let mut out = Rates::default();
-    let mut moment = SMatrix::<f64, D, D>::zeros();
-    grid.for_each_candidate(&xi, |j| {
-        if j == i {
-            return;
-        }
-        let r = xi - f.position_m[j];
-        let r2 = r.norm_squared();
-        let h = 0.5 * (hi + f.smoothing_length_m[j]);
-        let support = SUPPORT_OVER_H * h;
-        if r2 >= support * support {
-            return;
-        }
-        let distance = r2.sqrt();
-        if distance == 0.0 {
-            return;
-        }
-        let grad = kernel.grad_w_at_distance(&r, distance, h);
-        let vij = vi - f.velocity_m_s[j];
-        let mj = f.mass_kg[j];
-        let rho_j = f.density_kg_m3[j];
-        let approach = vij.dot(&r);
-        // A crack face (two solids, one cracked through) is a contact: it transmits pressure,
-        // never tension, and the intact side's strain does not see the debris moving away
-        // (without this the kernel spreads a crack's opening over the particles next to it).
-        let crack_face = f.solid[i] && f.solid[j] && (f.cracked[i] || f.cracked[j]);
-        let same_material = f.material[j] == f.material[i];
-        let same_body = same_material && !crack_face;
-        // The continuity sum_j m_j v_ij . grad W; in r-z (F1) and (A2): a neighbour of the same
-        // material by m_j / (2 pi r_i) for a fluid i, m_j / (2 pi |r_j|) for a solid i, one of
-        // another material (or across a crack face) by rho_i A_j (the hoop rate is added per
-        // particle). A crack face counts while it closes or while i is still compressed (so a
-        // face that opens lets i relax to zero pressure, never into tension): without the
-        // second condition an opening face kept its compression and pushed on, pumping energy
-        // into debris (`jet-temperature-sweep`: energy error 2.7 %, a splash past CO2's range).
-        let opening_face = crack_face && approach >= 0.0 && f.pressure_over_rho[i] <= 0.0;
-        let continuity_weight = if opening_face {
-            0.0
-        } else if !axisymmetric {
-            mj
-        } else if !same_body {
-            rho_true_i * mj / rho_j
-        } else if f.solid[i] {
-            mj / (TAU * ring_radius_m(&f.position_m[j]))
-        } else {
-            mj / (TAU * xi[0])
-        };
-        out.density_rate_kg_m3_s += continuity_weight * vij.dot(&grad);
-        let mut pi = 0.0;
-        let c_mean = 0.5 * (c_i + f.sound_speed_m_s[j]);
-        if approach < 0.0 {
-            let mu = h * approach / (r2 + 0.01 * h * h);
-            let rho_mean = 0.5 * (rho_i + rho_j);
-            let alpha = 0.5 * (alpha_i + f.viscosity_alpha[j]);
-            // beta follows alpha's share of the fixed value (exactly beta in the fixed form).
-            let beta = if settings.viscosity_alpha > 0.0 {
-                settings.viscosity_beta * (alpha / settings.viscosity_alpha)
-            } else {
-                settings.viscosity_beta
-            };
-            pi = (-alpha * c_mean * mu + beta * mu * mu) / rho_mean;
-            out.max_viscous_mu_m_s = out.max_viscous_mu_m_s.max(-mu);
-        }
-        if diffusing && same_material {
-            let rho_true_j = settings.geometry.volume_density(&f.position_m[j], rho_j);
-            out.density_rate_kg_m3_s += 2.0
-                * settings.density_diffusion
-                * h
-                * c_mean
-                * (rho_true_j - rho_true_i)
-                * (-r.dot(&grad))
-                / r2
-                * (mj / rho_j);
-        }
-        // The pair tensor: the planar stresses, or the r-z stresses of two rings of one fluid
-        // in the areal form (F0), the viscosity and the artificial stress, with the
-        // pair-symmetric energy split; other r-z pairs follow in the volume form (A0).
-        let areal_pair = same_material && !f.solid[i] && !f.solid[j];
-        let mut pair = match (axisymmetric, areal_pair) {
-            (false, _) if crack_face => {
-                // p / rho^2 of each side, compression only; planar pair densities are rho.
-                let compression = |k: usize| f.pressure_over_rho[k].max(0.0) / f.density_kg_m3[k];
-                SMatrix::<f64, D, D>::identity() * -(compression(i) + compression(j))
-            }
-            (false, _) => stress_i + f.stress_term[j],
-            (true, true) => stress_i / rho_i + f.stress_term[j] / rho_j,
-            (true, false) => SMatrix::<f64, D, D>::zeros(),
-        };
-        for d in 0..D {
-            pair[(d, d)] -= pi;
-        }
-        if settings.artificial_stress_epsilon > 0.0 && !crack_face {
-            let spacing = (mj / rho_j).powf(1.0 / D as f64);
-            let mut at_spacing = SVector::<f64, D>::zeros();
-            at_spacing[0] = spacing;
-            let ratio = kernel.w(&r, h) / kernel.w(&at_spacing, h);
-            pair += (r_i + f.artificial_stress[j]) * ratio.powf(ARTIFICIAL_STRESS_EXPONENT);
-        }
-        let force = pair * grad;
-        out.acceleration_m_s2 += force * mj;
-        out.energy_rate_w_kg -= 0.5 * mj * vij.dot(&force);
-        if axisymmetric {
-            // |r_j|: an axis ghost is the ring itself, its mass that of radius |r_j|, as the pair
-            // sums see it; so a uniform stress balances up to the axis.
-            let radial_offset = ring_radius_m(&f.position_m[j]) - xi[0];
-            out.radial_moment += mj / rho_j * radial_offset * grad[0];
-        }
-        if axisymmetric && !areal_pair {
-            // (A0): m_j (T_i / eta_j + T_j / eta_i) grad W, T = sigma / rho, whose stress power
-            // is one-sided (A3); two materials exchange their pressures only.
-            let pressure = |k: usize| {
-                if crack_face {
-                    f.pressure_over_rho[k].max(0.0)
-                } else {
-                    f.pressure_over_rho[k]
-                }
-            };
-            let (t_i, t_j) = if same_body {
-                (stress_i, f.stress_term[j])
-            } else {
-                (
-                    SMatrix::<f64, D, D>::identity() * -pressure(i),
-                    SMatrix::<f64, D, D>::identity() * -pressure(j),
-                )
-            };
-            let area_j = mj / rho_j;
-            let traction_i = t_i * grad;
-            out.acceleration_m_s2 += traction_i * area_j + t_j * grad * (mj / rho_i);
-            out.energy_rate_w_kg -= area_j * vij.dot(&traction_i);
-        }
-        if gradient_wanted && same_body {
-            let volume = mj / rho_j;
-            out.velocity_gradient_per_s -= (vij * volume) * grad.transpose();
-            if settings.gradient_correction {
-                moment -= (grad * volume) * r.transpose();
-            }
-        }
-        if settings.xsph_epsilon > 0.0 {
-            out.xsph_m_s -=
-                vij * (settings.xsph_epsilon * mj / (0.5 * (rho_i + rho_j)) * kernel.w(&r, h));
-        }
-    });
-    if settings.gradient_correction && gradient_wanted {
+    let mut out = sums.rates;
+    if settings.gradient_correction && wants_gradient(&f.particle[i], settings) {
         // A near-singular moment matrix (too few same-material neighbours) keeps the raw gradient.
-        if let Some(inverse) = moment.try_inverse() {
+        if let Some(inverse) = sums.moment.try_inverse() {
             if inverse.iter().all(|x| x.is_finite()) {
                 out.velocity_gradient_per_s *= inverse.transpose();
             }
@@ -349,31 +496,34 @@ fn particle_rates<const D: usize>(
 }
 
 /// Summation density rho_i = sum_j m_j W(x_i - x_j, h_ij) (self included) of the first `real`
-/// particles of `fields` (Monaghan 1992 eq. 2.6).
+/// particles of `fields` (Monaghan 1992 eq. 2.6), each pair evaluated once.
 pub fn sum_densities<const D: usize>(
     fields: &PairFields<D>,
     real: usize,
     kernel: KernelKind,
     density: &mut [f64],
 ) {
-    let h_max = fields
-        .smoothing_length_m
-        .iter()
-        .fold(0.0f64, |a, &b| a.max(b));
-    let grid = CellGrid::build(&fields.position_m, SUPPORT_OVER_H * h_max);
+    let grid = fields.grid();
+    let mut sums = vec![0.0; fields.len()];
+    grid.for_each_pair(
+        &mut sums,
+        |i, j| {
+            let r = fields.position_m[i] - fields.position_m[j];
+            let h = 0.5 * (fields.particle[i].smoothing_length_m + fields.particle[j].smoothing_length_m);
+            Some(kernel.w(&r, h))
+        },
+        |i, j, w, sum_i, sum_j| {
+            *sum_i += fields.particle[j].mass_kg * w;
+            *sum_j += fields.particle[i].mass_kg * w;
+        },
+    );
     density[..real]
         .par_iter_mut()
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, rho)| {
-            let xi = fields.position_m[i];
-            let hi = fields.smoothing_length_m[i];
-            let mut sum = 0.0;
-            grid.for_each_candidate(&xi, |j| {
-                let r = xi - fields.position_m[j];
-                let h = 0.5 * (hi + fields.smoothing_length_m[j]);
-                sum += fields.mass_kg[j] * kernel.w(&r, h);
-            });
-            *rho = sum;
+            let p_i = &fields.particle[i];
+            let own = p_i.mass_kg * kernel.w(&SVector::<f64, D>::zeros(), p_i.smoothing_length_m);
+            *rho = own + sums[grid.rank(i)];
         });
 }

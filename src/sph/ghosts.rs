@@ -4,6 +4,7 @@
 //! geometry the density the pair loop sums is the areal density eta = 2 pi r rho and the stress
 //! term sigma / rho (`super::geometry`).
 
+use super::forces::PairParticle;
 use super::geometry::{ring_radius_m, Geometry};
 use super::solver::Simulation;
 use crate::kernel::SUPPORT_OVER_H;
@@ -45,48 +46,38 @@ impl<const D: usize> Simulation<D> {
     /// Fills the pair fields with the real particles and their mirror ghosts.
     pub(super) fn build_pair_fields(&mut self) {
         let n = self.particles.len();
-        let mut artificial = std::mem::take(&mut self.fields.artificial_stress);
-        artificial.clear();
-        artificial.extend((0..n).map(|i| self.artificial_stress(i)));
-        let mut alphas = std::mem::take(&mut self.fields.viscosity_alpha);
-        self.fill_pair_alphas(&mut alphas);
+        let artificial = self.settings.artificial_stress_epsilon > 0.0;
+        let mut f = std::mem::take(&mut self.fields);
+        f.clear();
         let p = &self.particles;
-        let f = &mut self.fields;
-        f.position_m.clone_from(&p.position_m);
-        f.velocity_m_s.clone_from(&p.velocity_m_s);
-        f.mass_kg.clone_from(&p.mass_kg);
         let geometry = self.settings.geometry;
-        f.density_kg_m3.clear();
-        f.density_kg_m3
-            .extend((0..n).map(|i| geometry.pair_density(&p.position_m[i], p.density_kg_m3[i])));
-        f.smoothing_length_m.clone_from(&p.smoothing_length_m);
-        f.sound_speed_m_s.clone_from(&p.sound_speed_m_s);
-        f.viscosity_alpha = alphas;
-        f.material.clone_from(&p.material);
-        f.solid.clear();
-        f.solid.extend(
-            p.material
-                .iter()
-                .map(|&m| self.materials[m as usize].shear_modulus_pa() > 0.0),
-        );
-        f.cracked.clear();
-        f.cracked
-            .extend((0..n).map(|i| self.materials[p.material[i] as usize].cracked(i)));
-        f.stress_term.clear();
-        f.stress_term.extend((0..n).map(|i| {
-            let mut s: SMatrix<f64, D, D> = p.deviator_pa[i].fixed_view::<D, D>(0, 0).into_owned();
+        for i in 0..n {
+            let model = &self.materials[p.material[i] as usize];
+            let mut stress: SMatrix<f64, D, D> =
+                p.deviator_pa[i].fixed_view::<D, D>(0, 0).into_owned();
             for d in 0..D {
-                s[(d, d)] -= p.pressure_pa[i];
+                stress[(d, d)] -= p.pressure_pa[i];
             }
-            match geometry {
-                Geometry::Planar => s / (p.density_kg_m3[i] * p.density_kg_m3[i]),
-                Geometry::Axisymmetric => s / p.density_kg_m3[i],
-            }
-        }));
-        f.pressure_over_rho.clear();
-        f.pressure_over_rho
-            .extend((0..n).map(|i| p.pressure_pa[i] / p.density_kg_m3[i]));
-        f.artificial_stress = artificial;
+            let rho = p.density_kg_m3[i];
+            let stress_term = match geometry {
+                Geometry::Planar => stress / (rho * rho),
+                Geometry::Axisymmetric => stress / rho,
+            };
+            let entry = PairParticle {
+                velocity_m_s: p.velocity_m_s[i],
+                stress_term,
+                mass_kg: p.mass_kg[i],
+                density_kg_m3: geometry.pair_density(&p.position_m[i], rho),
+                smoothing_length_m: p.smoothing_length_m[i],
+                sound_speed_m_s: p.sound_speed_m_s[i],
+                pressure_over_rho: p.pressure_pa[i] / rho,
+                viscosity_alpha: self.pair_alpha(i),
+                material: p.material[i],
+                solid: model.shear_modulus_pa() > 0.0,
+                cracked: model.cracked(i),
+            };
+            f.push(p.position_m[i], entry, artificial.then(|| self.artificial_stress(i)));
+        }
         let h_max = p.smoothing_length_m.iter().fold(0.0f64, |a, &b| a.max(b));
         let reach = SUPPORT_OVER_H * h_max;
         // Each plane mirrors the real particles and the ghosts of the planes before it, so the
@@ -108,23 +99,20 @@ impl<const D: usize> Simulation<D> {
                         ring_radius_m(&position) / ring_radius_m(&f.position_m[k])
                     }
                 };
-                f.position_m.push(position);
-                f.velocity_m_s
-                    .push(plane.reflect_velocity(&f.velocity_m_s[k]));
-                f.mass_kg.push(f.mass_kg[k] * ring);
-                f.density_kg_m3.push(f.density_kg_m3[k] * ring);
-                f.smoothing_length_m.push(f.smoothing_length_m[k]);
-                f.sound_speed_m_s.push(f.sound_speed_m_s[k]);
-                f.viscosity_alpha.push(f.viscosity_alpha[k]);
-                f.material.push(f.material[k]);
-                f.solid.push(f.solid[k]);
-                f.cracked.push(f.cracked[k]);
-                // sigma / rho is intensive: a ring of another radius has the same.
-                f.stress_term.push(plane.reflect_tensor(&f.stress_term[k]));
-                f.pressure_over_rho.push(f.pressure_over_rho[k]);
-                f.artificial_stress
-                    .push(plane.reflect_tensor(&f.artificial_stress[k]) / ring);
+                let real = f.particle[k];
+                let ghost = PairParticle {
+                    velocity_m_s: plane.reflect_velocity(&real.velocity_m_s),
+                    // sigma / rho is intensive: a ring of another radius has the same.
+                    stress_term: plane.reflect_tensor(&real.stress_term),
+                    mass_kg: real.mass_kg * ring,
+                    density_kg_m3: real.density_kg_m3 * ring,
+                    ..real
+                };
+                let artificial_stress = artificial
+                    .then(|| plane.reflect_tensor(&f.artificial_stress[k]) / ring);
+                f.push(position, ghost, artificial_stress);
             }
         }
+        self.fields = f;
     }
 }

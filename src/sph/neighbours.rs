@@ -5,8 +5,35 @@
 //! than 3^D cells of one radius: 2.1x fewer candidates in 3-D). Particles are counting-sorted by cell,
 //! which keeps each cell's members in index order: a query visits neighbours in one fixed
 //! order, whatever the thread count, and sums over them are bitwise reproducible.
+//!
+//! [`CellGrid::for_each_pair`] visits each pair once (a half stencil, as in Allen & Tildesley
+//! 2017, Computer Simulation of Liquids, section 5.3.2, but over cells of half a radius) and
+//! stays deterministic on any number of threads: the cells are cut into slabs `reach` cells
+//! thick along the grid's longest axis, so that a slab's pairs reach at most into the next slab;
+//! the even slabs run in parallel, then the odd ones, each slab in its fixed cell order. Every
+//! point's sum therefore takes its terms in one order, whatever the thread count.
 
 use nalgebra::SVector;
+use rayon::prelude::*;
+
+/// A per-point sum that [`CellGrid::for_each_pair`] builds: a point's terms from the pairs it
+/// leads are gathered in a fresh sum (kept in registers) and merged into its entry once.
+pub trait PairSum: Default + Send {
+    /// Adds `other`'s terms to these.
+    fn merge(&mut self, other: &Self);
+}
+
+impl PairSum for f64 {
+    fn merge(&mut self, other: &Self) {
+        *self += other;
+    }
+}
+
+impl PairSum for usize {
+    fn merge(&mut self, other: &Self) {
+        *self += other;
+    }
+}
 
 /// A cell list over a set of positions.
 #[derive(Debug, Clone)]
@@ -16,9 +43,14 @@ pub struct CellGrid<const D: usize> {
     /// Cells searched on each side of a point's own cell.
     reach: usize,
     dims: [usize; D],
+    /// The axes from the most significant in the cells' linear order (the slab axis, the
+    /// longest) to the least.
+    axis_order: [usize; D],
     /// Members of cell k are sorted[cell_start[k]..cell_start[k + 1]].
     cell_start: Vec<u32>,
     sorted: Vec<u32>,
+    /// Position of each point in `sorted`.
+    rank: Vec<u32>,
 }
 
 /// At most this many cells per particle: a sparse cloud gets larger cells, never a huge grid.
@@ -53,13 +85,21 @@ impl<const D: usize> CellGrid<D> {
         for (d, e) in dims.iter_mut().zip(extent.iter()) {
             *d = (e / cell_size).floor() as usize + 1;
         }
+        // The longest axis (the last of equals) is the slab axis, most significant.
+        let mut axis_order = [0usize; D];
+        for (d, a) in axis_order.iter_mut().enumerate() {
+            *a = D - 1 - d;
+        }
+        axis_order.sort_by_key(|&a| std::cmp::Reverse(dims[a]));
         let mut grid = Self {
             origin: lo,
             cell_size,
             reach: (radius / cell_size).ceil() as usize,
             dims,
+            axis_order,
             cell_start: Vec::new(),
             sorted: Vec::new(),
+            rank: Vec::new(),
         };
         let ncells: usize = dims.iter().product();
         let keys: Vec<usize> = positions
@@ -75,13 +115,23 @@ impl<const D: usize> CellGrid<D> {
         }
         let mut fill = start.clone();
         let mut sorted = vec![0u32; positions.len()];
+        let mut rank = vec![0u32; positions.len()];
         for (i, &k) in keys.iter().enumerate() {
             sorted[fill[k] as usize] = i as u32;
+            rank[i] = fill[k];
             fill[k] += 1;
         }
         grid.cell_start = start;
         grid.sorted = sorted;
+        grid.rank = rank;
         grid
+    }
+
+    /// Position of point `i` in the grid's cell order, the index of its entry in the
+    /// accumulators of [`CellGrid::for_each_pair`].
+    #[inline]
+    pub fn rank(&self, i: usize) -> usize {
+        self.rank[i] as usize
     }
 
     fn cell_of(&self, x: &SVector<f64, D>) -> [usize; D] {
@@ -95,10 +145,145 @@ impl<const D: usize> CellGrid<D> {
 
     fn linear(&self, c: &[usize; D]) -> usize {
         let mut k = 0;
-        for d in (0..D).rev() {
+        for &d in &self.axis_order {
             k = k * self.dims[d] + c[d];
         }
         k
+    }
+
+    /// For every unordered pair (i, j) of distinct points in neighbouring cells (every pair
+    /// closer than the build radius among them), calls `pair(i, j)`, and where that gives
+    /// `Some(p)` (the caller's own distance test passed), `add(i, j, &p, sum_i, sum_j)`: `sum_j`
+    /// is j's entry of `sums` (one per point, in the grid's cell order: point j's is
+    /// `sums[self.rank(j)]`), `sum_i` a sum of i's terms from the pairs i leads, merged into
+    /// its entry after them. Each point's entry receives its terms in an order fixed by the
+    /// grid alone, on any number of threads (module documentation).
+    pub fn for_each_pair<A: PairSum, P>(
+        &self,
+        sums: &mut [A],
+        pair: impl Fn(usize, usize) -> Option<P> + Sync,
+        add: impl Fn(usize, usize, &P, &mut A, &mut A) + Sync,
+    ) {
+        assert_eq!(sums.len(), self.sorted.len(), "one sum per point");
+        let slab_axis = self.axis_order[0];
+        let slabs = self.dims[slab_axis].div_ceil(self.reach);
+        let cells_per_layer = self.cell_start.len().saturating_sub(1) / self.dims[slab_axis];
+        // Points of slab s: sorted[bounds[s]..bounds[s + 1]] (the slab axis is most significant).
+        let bounds: Vec<usize> = (0..=slabs)
+            .map(|s| {
+                let layer = (s * self.reach).min(self.dims[slab_axis]);
+                self.cell_start[layer * cells_per_layer] as usize
+            })
+            .collect();
+        let offsets = self.forward_offsets();
+        for colour in 0..2 {
+            // Slab s with its successor: disjoint for slabs of one colour.
+            let mut jobs = Vec::new();
+            let mut rest = &mut sums[..];
+            let mut taken = 0;
+            for s in (colour..slabs).step_by(2) {
+                let end = bounds[(s + 2).min(slabs)];
+                let (_, tail) = std::mem::take(&mut rest).split_at_mut(bounds[s] - taken);
+                let (chunk, tail) = tail.split_at_mut(end - bounds[s]);
+                jobs.push((s, chunk));
+                rest = tail;
+                taken = end;
+            }
+            jobs.into_par_iter().for_each(|(s, chunk)| {
+                self.slab_pairs(s, bounds[s], chunk, &offsets, &pair, &add)
+            });
+        }
+    }
+
+    /// The neighbour-cell offsets after a cell's own in the linear order (half the stencil).
+    fn forward_offsets(&self) -> Vec<[isize; D]> {
+        let reach = self.reach as isize;
+        let width = (2 * reach + 1) as usize;
+        let mut offsets = Vec::new();
+        for k in 0..width.pow(D as u32) {
+            let mut o = [0isize; D];
+            let mut rest = k;
+            // Digits from the least significant axis, so that `k` runs in linear order.
+            for &d in self.axis_order.iter().rev() {
+                o[d] = (rest % width) as isize - reach;
+                rest /= width;
+            }
+            let first_nonzero = self.axis_order.iter().map(|&d| o[d]).find(|&x| x != 0);
+            if first_nonzero.is_some_and(|x| x > 0) {
+                offsets.push(o);
+            }
+        }
+        offsets
+    }
+
+    /// The pairs whose first point lies in slab `s`; `chunk` holds the sums from sorted
+    /// position `base` on.
+    fn slab_pairs<A: PairSum, P>(
+        &self,
+        s: usize,
+        base: usize,
+        chunk: &mut [A],
+        offsets: &[[isize; D]],
+        pair: &impl Fn(usize, usize) -> Option<P>,
+        add: &impl Fn(usize, usize, &P, &mut A, &mut A),
+    ) {
+        let slab_axis = self.axis_order[0];
+        let first_layer = s * self.reach;
+        let last_layer = (first_layer + self.reach).min(self.dims[slab_axis]);
+        let cells_per_layer = self.cell_start.len().saturating_sub(1) / self.dims[slab_axis];
+        let members = |k: usize| self.cell_start[k] as usize..self.cell_start[k + 1] as usize;
+        let visit = |chunk: &mut [A], lead: &mut A, i: usize, b: usize| {
+            let j = self.sorted[b] as usize;
+            if let Some(p) = pair(i, j) {
+                add(i, j, &p, lead, &mut chunk[b - base]);
+            }
+        };
+        let mut forward = Vec::with_capacity(offsets.len());
+        for k in first_layer * cells_per_layer..last_layer * cells_per_layer {
+            let cell = self.cell_of_linear(k);
+            forward.clear();
+            forward.extend(
+                offsets
+                    .iter()
+                    .filter_map(|o| self.shifted(&cell, o))
+                    .map(|other| members(self.linear(&other)))
+                    .filter(|range| !range.is_empty()),
+            );
+            for a in members(k) {
+                let i = self.sorted[a] as usize;
+                let mut lead = A::default();
+                for b in a + 1..members(k).end {
+                    visit(chunk, &mut lead, i, b);
+                }
+                for range in &forward {
+                    for b in range.clone() {
+                        visit(chunk, &mut lead, i, b);
+                    }
+                }
+                chunk[a - base].merge(&lead);
+            }
+        }
+    }
+
+    fn cell_of_linear(&self, mut k: usize) -> [usize; D] {
+        let mut c = [0usize; D];
+        for &d in self.axis_order.iter().rev() {
+            c[d] = k % self.dims[d];
+            k /= self.dims[d];
+        }
+        c
+    }
+
+    fn shifted(&self, c: &[usize; D], o: &[isize; D]) -> Option<[usize; D]> {
+        let mut out = [0usize; D];
+        for d in 0..D {
+            let x = c[d] as isize + o[d];
+            if x < 0 || x >= self.dims[d] as isize {
+                return None;
+            }
+            out[d] = x as usize;
+        }
+        Some(out)
     }
 
     /// Calls `visit(j)` for every indexed point within the grid's cell neighbourhood of `x`,
@@ -206,6 +391,70 @@ mod tests {
                 found.sort();
                 prop_assert_eq!(found, brute_force(&positions, x, radius));
             }
+        }
+
+        #[test]
+        fn for_each_pair_visits_every_close_pair_once_in_1d_2d_and_3d(
+            points in prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0, -0.3f64..0.3), 2..300),
+            radius in 0.05f64..0.8,
+        ) {
+            fn check<const D: usize>(points: &[(f64, f64, f64)], radius: f64) -> Result<(), TestCaseError> {
+                let positions: Vec<SVector<f64, D>> = points
+                    .iter()
+                    .map(|&(a, b, c)| SVector::<f64, D>::from_iterator([a, b, c].into_iter().take(D)))
+                    .collect();
+                let grid = CellGrid::build(&positions, radius);
+                let n = positions.len();
+                let mut visits = vec![0u32; n * n];
+                let seen = std::sync::Mutex::new(&mut visits);
+                let mut sums = vec![0usize; n];
+                grid.for_each_pair(&mut sums, |_, _| Some(()), |i, j, _, sum_i, sum_j| {
+                    let (lo, hi) = (i.min(j), i.max(j));
+                    seen.lock().unwrap()[lo * n + hi] += 1;
+                    *sum_i += 1;
+                    *sum_j += 1;
+                });
+                for i in 0..n {
+                    let close = brute_force(&positions, &positions[i], radius);
+                    for &j in close.iter().filter(|&&j| j > i) {
+                        prop_assert_eq!(visits[i * n + j], 1, "pair ({}, {}) in {}-D", i, j, D);
+                    }
+                    // Each sum belongs to its own point, and no pair came twice.
+                    prop_assert!(sums[grid.rank(i)] >= close.len() - 1);
+                }
+                prop_assert!(visits.iter().all(|&v| v <= 1));
+                Ok(())
+            }
+            check::<1>(&points, radius)?;
+            check::<2>(&points, radius)?;
+            check::<3>(&points, radius)?;
+        }
+
+        #[test]
+        fn for_each_pair_sums_are_bitwise_the_same_on_one_and_four_threads(
+            points in prop::collection::vec((0.0f64..1.0, 0.0f64..3.0), 2..400),
+        ) {
+            let positions: Vec<SVector<f64, 2>> =
+                points.iter().map(|&(a, b)| SVector::<f64, 2>::new(a, b)).collect();
+            let grid = CellGrid::build(&positions, 0.1);
+            let run = |threads: usize| {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+                let mut sums = vec![0.0f64; positions.len()];
+                pool.install(|| {
+                    grid.for_each_pair(
+                        &mut sums,
+                        // Terms of very different sizes: the sum depends on their order.
+                        |i, j| Some((positions[i] - positions[j]).norm().powi(-3)),
+                        |_, _, term, sum_i, sum_j| {
+                            *sum_i += term;
+                            *sum_j -= 1e-3 * term;
+                        },
+                    )
+                });
+                sums
+            };
+            let (one, four) = (run(1), run(4));
+            prop_assert!(one.iter().zip(&four).all(|(a, b)| a.to_bits() == b.to_bits()));
         }
 
         #[test]

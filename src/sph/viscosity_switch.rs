@@ -84,26 +84,23 @@ impl<const D: usize> Simulation<D> {
             && self.materials[self.particles.material[i] as usize].shear_modulus_pa() <= 0.0
     }
 
-    /// Fills `alphas` with the alpha the pair loop uses for each real particle: alpha_i f_i
-    /// (switched fluids) or the fixed `viscosity_alpha` (a buffer kept between steps).
-    pub(super) fn fill_pair_alphas(&self, alphas: &mut Vec<f64>) {
+    /// The alpha the pair loop uses for real particle i: alpha_i f_i (a switched fluid) or the
+    /// fixed `viscosity_alpha`.
+    pub(super) fn pair_alpha(&self, i: usize) -> f64 {
         let p = &self.particles;
-        alphas.clear();
-        alphas.extend((0..p.len()).map(|i| {
-            if !self.switched(i) {
-                return self.settings.viscosity_alpha;
-            }
-            let limiter = self.rates.get(i).map_or(1.0, |rate| {
-                let (div, curl) = divergence_and_curl(
-                    &rate.velocity_gradient_per_s,
-                    &p.position_m[i],
-                    &p.velocity_m_s[i],
-                    self.settings.geometry,
-                );
-                balsara_factor(div, curl, p.sound_speed_m_s[i], p.smoothing_length_m[i])
-            });
-            self.viscosity_alpha[i] * limiter
-        }));
+        if !self.switched(i) {
+            return self.settings.viscosity_alpha;
+        }
+        let limiter = self.rates.get(i).map_or(1.0, |rate| {
+            let (div, curl) = divergence_and_curl(
+                &rate.velocity_gradient_per_s,
+                &p.position_m[i],
+                &p.velocity_m_s[i],
+                self.settings.geometry,
+            );
+            balsara_factor(div, curl, p.sound_speed_m_s[i], p.smoothing_length_m[i])
+        });
+        self.viscosity_alpha[i] * limiter
     }
 
     /// Advances every switched particle's alpha by dt [s] with the current rates.

@@ -49,9 +49,10 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use std::f64::consts::TAU;
 
-/// The fields the pair loop reads, for real particles followed by ghosts: the positions on
-/// their own (the neighbour search reads only them), the rest of a particle together, so that
-/// a neighbour's fields come in a few cache lines.
+/// The fields the pair loop reads, real particles and ghosts together in the cell grid's
+/// order (so that neighbours lie close in memory, however the particles are numbered): the
+/// positions on their own (the neighbour search reads only them), the rest of a particle
+/// together, so that a neighbour's fields come in a few cache lines.
 #[derive(Debug, Clone, Default)]
 pub struct PairFields<const D: usize> {
     /// Position [m].
@@ -61,6 +62,13 @@ pub struct PairFields<const D: usize> {
     /// Artificial stress R / (rho rho_pair), rho_pair the summed density of `PairParticle`, one
     /// per position; empty unless switched on.
     pub artificial_stress: Vec<SMatrix<f64, D, D>>,
+    /// What entry k is: real particle `source[k]` below the number of real particles, else
+    /// ghost `source[k]` minus that number, in the order the ghosts were made.
+    pub source: Vec<u32>,
+    /// The entry of each real particle.
+    pub entry_of_particle: Vec<u32>,
+    /// The cell grid over the entries, numbered as they are.
+    pub grid: CellGrid<D>,
 }
 
 /// One particle's fields in the pair loop.
@@ -107,37 +115,13 @@ impl<const D: usize> PairFields<D> {
         self.position_m.is_empty()
     }
 
-    /// Heap memory of the arrays [bytes].
+    /// Heap memory of the arrays, the grid not counted [bytes].
     pub fn heap_bytes(&self) -> usize {
-        vec_bytes(&self.position_m) + vec_bytes(&self.particle) + vec_bytes(&self.artificial_stress)
-    }
-
-    /// The cell grid of the positions for the largest smoothing length's kernel support.
-    fn grid(&self) -> CellGrid<D> {
-        let h_max = self
-            .particle
-            .iter()
-            .fold(0.0f64, |a, p| a.max(p.smoothing_length_m));
-        CellGrid::build(&self.position_m, SUPPORT_OVER_H * h_max)
-    }
-
-    /// Appends an entry.
-    pub fn push(
-        &mut self,
-        position_m: SVector<f64, D>,
-        particle: PairParticle<D>,
-        artificial_stress: Option<SMatrix<f64, D, D>>,
-    ) {
-        self.position_m.push(position_m);
-        self.particle.push(particle);
-        self.artificial_stress.extend(artificial_stress);
-    }
-
-    /// Removes every entry, keeping the memory.
-    pub fn clear(&mut self) {
-        self.position_m.clear();
-        self.particle.clear();
-        self.artificial_stress.clear();
+        vec_bytes(&self.position_m)
+            + vec_bytes(&self.particle)
+            + vec_bytes(&self.artificial_stress)
+            + vec_bytes(&self.source)
+            + vec_bytes(&self.entry_of_particle)
     }
 }
 
@@ -179,6 +163,19 @@ impl<const D: usize> Default for Rates<D> {
 /// Exponent n of the artificial-stress factor f_ij^n (Monaghan 2000, J. Comput. Phys. 159:290:
 /// n = 4 with the kernel ratio at the mean spacing).
 const ARTIFICIAL_STRESS_EXPONENT: f64 = 4.0;
+
+/// The pair loop's per-entry sums, kept between evaluations so that a step allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct PairScratch<const D: usize> {
+    sums: Vec<PairSums<D>>,
+}
+
+impl<const D: usize> PairScratch<D> {
+    /// Heap memory [bytes].
+    pub fn heap_bytes(&self) -> usize {
+        vec_bytes(&self.sums)
+    }
+}
 
 /// A particle's pair sums: its rates and, for the kernel-gradient correction, the moment matrix.
 #[derive(Debug, Clone, Copy)]
@@ -236,30 +233,34 @@ struct PairTerms<const D: usize> {
     w: f64,
 }
 
-/// Rates of the first `real` particles of `fields`; the rest are ghosts, read but not updated.
-/// Each pair is evaluated once (`CellGrid::for_each_pair`): its shared terms, then each real
+/// Rates of the `real` particles of `fields`, in the particles' order; ghosts are read, not
+/// updated. `scratch` is a buffer kept between calls. Each pair is evaluated once (`CellGrid::for_each_pair`): its shared terms, then each real
 /// side's share of them.
 pub fn compute_rates<const D: usize>(
     fields: &PairFields<D>,
     real: usize,
     settings: &SphSettings,
     rates: &mut Vec<Rates<D>>,
+    scratch: &mut PairScratch<D>,
 ) {
-    let grid = fields.grid();
-    let mut sums = vec![PairSums::<D>::default(); fields.len()];
+    let grid = &fields.grid;
+    let is_real = |k: usize| (fields.source[k] as usize) < real;
+    let sums = &mut scratch.sums;
+    sums.resize(fields.len(), PairSums::default());
+    sums.par_iter_mut()
+        .with_min_len(1024)
+        .for_each(|s| *s = PairSums::default());
     grid.for_each_pair(
-        &mut sums,
+        sums,
         |i, j| {
-            if i >= real && j >= real {
-                return None;
-            }
-            pair_terms(i, j, fields, settings)
+            // Two ghosts are rarely in range: test that after the distance.
+            pair_terms(i, j, fields, settings).filter(|_| is_real(i) || is_real(j))
         },
         |i, j, pair, sum_i, sum_j| {
-            if i < real {
+            if is_real(i) {
                 add_side(i, j, 1.0, pair, fields, settings, sum_i);
             }
-            if j < real {
+            if is_real(j) {
                 add_side(j, i, -1.0, pair, fields, settings, sum_j);
             }
         },
@@ -269,7 +270,10 @@ pub fn compute_rates<const D: usize>(
         .par_iter_mut()
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, out)| *out = finish(i, &sums[grid.rank(i)], fields, settings));
+        .for_each(|(i, out)| {
+            let k = fields.entry_of_particle[i] as usize;
+            *out = finish(k, &sums[grid.rank(k)], fields, settings)
+        });
 }
 
 /// Whether particle k takes the velocity gradient: solids for their stress, switched fluids
@@ -329,7 +333,8 @@ fn pair_terms<const D: usize>(
     let mut tensor = match (axisymmetric, areal_pair) {
         (false, _) if crack_face => {
             // p / rho^2 of each side, compression only; planar pair densities are rho.
-            let compression = |k: usize| f.particle[k].pressure_over_rho.max(0.0) / f.particle[k].density_kg_m3;
+            let compression =
+                |k: usize| f.particle[k].pressure_over_rho.max(0.0) / f.particle[k].density_kg_m3;
             SMatrix::<f64, D, D>::identity() * -(compression(i) + compression(j))
         }
         (false, _) => p_i.stress_term + p_j.stress_term,
@@ -348,7 +353,11 @@ fn pair_terms<const D: usize>(
             SMatrix::<f64, D, D>::identity() * -(if crack_face { p.max(0.0) } else { p })
         };
         for (traction, k) in tractions.iter_mut().zip([i, j]) {
-            let t = if same_body { f.particle[k].stress_term } else { pressure(k) };
+            let t = if same_body {
+                f.particle[k].stress_term
+            } else {
+                pressure(k)
+            };
             *traction = t * grad;
         }
     }
@@ -495,21 +504,22 @@ fn finish<const D: usize>(
     out
 }
 
-/// Summation density rho_i = sum_j m_j W(x_i - x_j, h_ij) (self included) of the first `real`
-/// particles of `fields` (Monaghan 1992 eq. 2.6), each pair evaluated once.
+/// Summation density rho_i = sum_j m_j W(x_i - x_j, h_ij) (self included) of the `real`
+/// particles of `fields`, in the particles' order (Monaghan 1992 eq. 2.6), each pair evaluated once.
 pub fn sum_densities<const D: usize>(
     fields: &PairFields<D>,
     real: usize,
     kernel: KernelKind,
     density: &mut [f64],
 ) {
-    let grid = fields.grid();
+    let grid = &fields.grid;
     let mut sums = vec![0.0; fields.len()];
     grid.for_each_pair(
         &mut sums,
         |i, j| {
             let r = fields.position_m[i] - fields.position_m[j];
-            let h = 0.5 * (fields.particle[i].smoothing_length_m + fields.particle[j].smoothing_length_m);
+            let h = 0.5
+                * (fields.particle[i].smoothing_length_m + fields.particle[j].smoothing_length_m);
             Some(kernel.w(&r, h))
         },
         |i, j, w, sum_i, sum_j| {
@@ -522,8 +532,9 @@ pub fn sum_densities<const D: usize>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, rho)| {
-            let p_i = &fields.particle[i];
-            let own = p_i.mass_kg * kernel.w(&SVector::<f64, D>::zeros(), p_i.smoothing_length_m);
-            *rho = own + sums[grid.rank(i)];
+            let k = fields.entry_of_particle[i] as usize;
+            let p_k = &fields.particle[k];
+            let own = p_k.mass_kg * kernel.w(&SVector::<f64, D>::zeros(), p_k.smoothing_length_m);
+            *rho = own + sums[grid.rank(k)];
         });
 }

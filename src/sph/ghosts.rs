@@ -6,9 +6,11 @@
 
 use super::forces::PairParticle;
 use super::geometry::{ring_radius_m, Geometry};
+use super::neighbours::CellGrid;
 use super::solver::Simulation;
 use crate::kernel::SUPPORT_OVER_H;
 use nalgebra::{Matrix3, SMatrix};
+use rayon::prelude::*;
 
 impl<const D: usize> Simulation<D> {
     /// Artificial stress R / (rho rho_pair) of a particle (Monaghan 2000 eqs. 4.6-4.8): minus
@@ -43,76 +45,114 @@ impl<const D: usize> Simulation<D> {
             .pair_density(&p.position_m[i], p.density_kg_m3[i])
     }
 
-    /// Fills the pair fields with the real particles and their mirror ghosts.
+    /// Real particle i's entry in the pair fields.
+    fn pair_particle(&self, i: usize) -> PairParticle<D> {
+        let p = &self.particles;
+        let model = &self.materials[p.material[i] as usize];
+        let mut stress: SMatrix<f64, D, D> = p.deviator_pa[i].fixed_view::<D, D>(0, 0).into_owned();
+        for d in 0..D {
+            stress[(d, d)] -= p.pressure_pa[i];
+        }
+        let rho = p.density_kg_m3[i];
+        let geometry = self.settings.geometry;
+        let stress_term = match geometry {
+            Geometry::Planar => stress / (rho * rho),
+            Geometry::Axisymmetric => stress / rho,
+        };
+        PairParticle {
+            velocity_m_s: p.velocity_m_s[i],
+            stress_term,
+            mass_kg: p.mass_kg[i],
+            density_kg_m3: geometry.pair_density(&p.position_m[i], rho),
+            smoothing_length_m: p.smoothing_length_m[i],
+            sound_speed_m_s: p.sound_speed_m_s[i],
+            pressure_over_rho: p.pressure_pa[i] / rho,
+            viscosity_alpha: self.pair_alpha(i),
+            material: p.material[i],
+            solid: model.shear_modulus_pa() > 0.0,
+            cracked: model.cracked(i),
+        }
+    }
+
+    /// Fills the pair fields with the real particles and their mirror ghosts, in cell order.
     pub(super) fn build_pair_fields(&mut self) {
         let n = self.particles.len();
         let artificial = self.settings.artificial_stress_epsilon > 0.0;
-        let mut f = std::mem::take(&mut self.fields);
-        f.clear();
         let p = &self.particles;
         let geometry = self.settings.geometry;
-        for i in 0..n {
-            let model = &self.materials[p.material[i] as usize];
-            let mut stress: SMatrix<f64, D, D> =
-                p.deviator_pa[i].fixed_view::<D, D>(0, 0).into_owned();
-            for d in 0..D {
-                stress[(d, d)] -= p.pressure_pa[i];
-            }
-            let rho = p.density_kg_m3[i];
-            let stress_term = match geometry {
-                Geometry::Planar => stress / (rho * rho),
-                Geometry::Axisymmetric => stress / rho,
-            };
-            let entry = PairParticle {
-                velocity_m_s: p.velocity_m_s[i],
-                stress_term,
-                mass_kg: p.mass_kg[i],
-                density_kg_m3: geometry.pair_density(&p.position_m[i], rho),
-                smoothing_length_m: p.smoothing_length_m[i],
-                sound_speed_m_s: p.sound_speed_m_s[i],
-                pressure_over_rho: p.pressure_pa[i] / rho,
-                viscosity_alpha: self.pair_alpha(i),
-                material: p.material[i],
-                solid: model.shear_modulus_pa() > 0.0,
-                cracked: model.cracked(i),
-            };
-            f.push(p.position_m[i], entry, artificial.then(|| self.artificial_stress(i)));
-        }
+        let mut f = std::mem::take(&mut self.fields);
+        let mut positions = std::mem::take(&mut f.position_m);
+        positions.clear();
+        positions.extend_from_slice(&p.position_m);
+        // The ghosts' entries (few); the real particles' are made once they are ordered.
+        let mut ghosts: Vec<(PairParticle<D>, Option<SMatrix<f64, D, D>>)> = Vec::new();
         let h_max = p.smoothing_length_m.iter().fold(0.0f64, |a, &b| a.max(b));
         let reach = SUPPORT_OVER_H * h_max;
         // Each plane mirrors the real particles and the ghosts of the planes before it, so the
         // corner between two planes is filled too.
         for plane in &self.mirrors {
-            let count = f.len();
+            let count = positions.len();
             for k in 0..count {
-                let depth = plane.depth(&f.position_m[k]);
+                let depth = plane.depth(&positions[k]);
                 if !(0.0..reach).contains(&depth) {
                     continue;
                 }
-                let position = plane.reflect_position(&f.position_m[k]);
+                let position = plane.reflect_position(&positions[k]);
                 // An axisymmetric ghost off the axis and the z-planes (a plane r = const) is a
                 // ring of another radius: its mass and areal density scale with r, its
                 // R / (rho eta) inversely. The axis and the z-planes keep r: scale 1.
                 let ring = match geometry {
                     Geometry::Planar => 1.0,
                     Geometry::Axisymmetric => {
-                        ring_radius_m(&position) / ring_radius_m(&f.position_m[k])
+                        ring_radius_m(&position) / ring_radius_m(&positions[k])
                     }
                 };
-                let real = f.particle[k];
-                let ghost = PairParticle {
-                    velocity_m_s: plane.reflect_velocity(&real.velocity_m_s),
-                    // sigma / rho is intensive: a ring of another radius has the same.
-                    stress_term: plane.reflect_tensor(&real.stress_term),
-                    mass_kg: real.mass_kg * ring,
-                    density_kg_m3: real.density_kg_m3 * ring,
-                    ..real
+                let (source, source_stress) = if k < n {
+                    (
+                        self.pair_particle(k),
+                        artificial.then(|| self.artificial_stress(k)),
+                    )
+                } else {
+                    ghosts[k - n]
                 };
-                let artificial_stress = artificial
-                    .then(|| plane.reflect_tensor(&f.artificial_stress[k]) / ring);
-                f.push(position, ghost, artificial_stress);
+                let ghost = PairParticle {
+                    velocity_m_s: plane.reflect_velocity(&source.velocity_m_s),
+                    // sigma / rho is intensive: a ring of another radius has the same.
+                    stress_term: plane.reflect_tensor(&source.stress_term),
+                    mass_kg: source.mass_kg * ring,
+                    density_kg_m3: source.density_kg_m3 * ring,
+                    ..source
+                };
+                let ghost_stress = source_stress.map(|r| plane.reflect_tensor(&r) / ring);
+                positions.push(position);
+                ghosts.push((ghost, ghost_stress));
             }
         }
+        let grid = CellGrid::build(&positions, reach);
+        let order = grid.cell_order();
+        f.position_m.clear();
+        f.position_m
+            .extend(order.iter().map(|&k| positions[k as usize]));
+        f.particle.clear();
+        f.particle
+            .par_extend(order.par_iter().map(|&k| match k as usize {
+                k if k < n => self.pair_particle(k),
+                k => ghosts[k - n].0,
+            }));
+        f.artificial_stress.clear();
+        if artificial {
+            f.artificial_stress
+                .par_extend(order.par_iter().map(|&k| match k as usize {
+                    k if k < n => self.artificial_stress(k),
+                    k => ghosts[k - n].1.unwrap_or_else(SMatrix::zeros),
+                }));
+        }
+        f.source.clear();
+        f.source.extend_from_slice(order);
+        f.entry_of_particle.clear();
+        f.entry_of_particle
+            .extend((0..n).map(|i| grid.rank(i) as u32));
+        f.grid = grid.renumbered_in_cell_order();
         self.fields = f;
     }
 }

@@ -53,6 +53,13 @@ pub struct CellGrid<const D: usize> {
     rank: Vec<u32>,
 }
 
+impl<const D: usize> Default for CellGrid<D> {
+    /// The grid over no points.
+    fn default() -> Self {
+        Self::build(&[], 1.0)
+    }
+}
+
 /// At most this many cells per particle: a sparse cloud gets larger cells, never a huge grid.
 const MAX_CELLS_PER_PARTICLE: usize = 8;
 
@@ -134,6 +141,21 @@ impl<const D: usize> CellGrid<D> {
         self.rank[i] as usize
     }
 
+    /// The points in cell order: `cell_order()[k]` is the k-th.
+    pub fn cell_order(&self) -> &[u32] {
+        &self.sorted
+    }
+
+    /// The same grid over the points renumbered in cell order (point k of the new numbering is
+    /// `cell_order()[k]` of the old), for a caller that has put its fields in that order.
+    pub fn renumbered_in_cell_order(mut self) -> Self {
+        for (k, (s, r)) in self.sorted.iter_mut().zip(self.rank.iter_mut()).enumerate() {
+            *s = k as u32;
+            *r = k as u32;
+        }
+        self
+    }
+
     fn cell_of(&self, x: &SVector<f64, D>) -> [usize; D] {
         let mut c = [0usize; D];
         for d in 0..D {
@@ -189,9 +211,8 @@ impl<const D: usize> CellGrid<D> {
                 rest = tail;
                 taken = end;
             }
-            jobs.into_par_iter().for_each(|(s, chunk)| {
-                self.slab_pairs(s, bounds[s], chunk, &offsets, &pair, &add)
-            });
+            jobs.into_par_iter()
+                .for_each(|(s, chunk)| self.slab_pairs(s, bounds[s], chunk, &offsets, &pair, &add));
         }
     }
 

@@ -26,7 +26,13 @@ impl<const D: usize> Simulation<D> {
     pub(super) fn evaluate_rates(&mut self) {
         self.build_pair_fields();
         let n = self.particles.len();
-        compute_rates(&self.fields, n, &self.settings, &mut self.rates);
+        compute_rates(
+            &self.fields,
+            n,
+            &self.settings,
+            &mut self.rates,
+            &mut self.pair_scratch,
+        );
         for (i, a) in self.dashpot_accelerations() {
             self.rates[i].acceleration_m_s2 += a;
         }

@@ -10,7 +10,7 @@
 //! that turns non-finite, stops the run with an error naming the particle.
 
 use super::boundary::{InflowBuffer, MirrorKind, MirrorPlane, NonReflecting};
-use super::forces::{sum_densities, PairFields, Rates};
+use super::forces::{sum_densities, PairFields, PairScratch, Rates};
 use super::geometry::{ring_radius_m, Geometry};
 use super::model::MaterialModel;
 use super::particles::Particles;
@@ -47,6 +47,7 @@ pub struct Simulation<const D: usize> {
     /// Work of the inflow buffer on the other particles so far [J].
     pub(super) buffer_work_j: f64,
     pub(super) fields: PairFields<D>,
+    pub(super) pair_scratch: PairScratch<D>,
     pub(super) half_step: HalfStep<D>,
     pub(super) time_s: f64,
     pub(super) steps: u64,
@@ -61,6 +62,16 @@ pub struct Simulation<const D: usize> {
     /// Mass the inflows brought and the outflows removed [kg].
     pub(super) inflow_mass_kg: f64,
     pub(super) outflow_mass_kg: f64,
+}
+
+/// x^(1/D): the spacing of a particle of volume (or area, length) x [m].
+#[inline]
+fn dimension_root<const D: usize>(x: f64) -> f64 {
+    match D {
+        1 => x,
+        2 => x.sqrt(),
+        _ => x.cbrt(),
+    }
 }
 
 /// Checks material ids and the fields a run starts from; `offset` numbers the particles as they
@@ -146,6 +157,7 @@ impl<const D: usize> Simulation<D> {
             buffer_power_w: 0.0,
             buffer_work_j: 0.0,
             fields: PairFields::default(),
+            pair_scratch: PairScratch::default(),
             half_step: HalfStep::default(),
             time_s: 0.0,
             steps: 0,
@@ -198,13 +210,12 @@ impl<const D: usize> Simulation<D> {
         remove: impl Fn(&nalgebra::SVector<f64, D>, u16) -> bool,
     ) -> usize {
         let p = &self.particles;
-        let keep: Vec<bool> = (0..p.len())
-            .map(|i| !remove(&p.position_m[i], p.material[i]))
-            .collect();
-        let removed = keep.iter().filter(|k| !**k).count();
-        if removed == 0 {
+        let leaves = |i: usize| remove(&p.position_m[i], p.material[i]);
+        if !(0..p.len()).any(leaves) {
             return 0;
         }
+        let keep: Vec<bool> = (0..p.len()).map(|i| !leaves(i)).collect();
+        let removed = keep.iter().filter(|k| !**k).count();
         for (i, _) in keep.iter().enumerate().filter(|(_, k)| !**k) {
             self.outflow_energy_j += 0.5 * p.mass_kg[i] * p.velocity_m_s[i].norm_squared()
                 + p.mass_kg[i] * p.energy_j_kg[i];
@@ -270,13 +281,14 @@ impl<const D: usize> Simulation<D> {
         self.boundary_work_j
     }
 
-    /// Heap memory of the particles, pair fields with ghosts, rates and material history
-    /// [bytes]. Not counted: the half-step copy of v, rho, e and S (a buffer that fills on the
+    /// Heap memory of the particles, pair fields and pair sums with ghosts, rates and material
+    /// history [bytes]. Not counted: the half-step copy of v, rho, e and S (a buffer that fills on the
     /// first step) and the cell grid a step builds, which `peak_bytes_per_particle` adds.
     pub fn memory_bytes(&self) -> usize {
         use super::vec_bytes;
         self.particles.heap_bytes()
             + self.fields.heap_bytes()
+            + self.pair_scratch.heap_bytes()
             + vec_bytes(&self.rates)
             + vec_bytes(&self.deviator_rate)
             + vec_bytes(&self.eq_strain_rate)
@@ -289,13 +301,13 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Memory per particle at the peak of a step [bytes]: `memory_bytes` plus the half-step copy
-    /// (v, rho, e, S) and the cell grid (index and key per point, at most 8 cell starts).
+    /// (v, rho, e, S) and the cell grid (index, rank and key per point, at most 8 cell starts).
     pub fn peak_bytes_per_particle(&self) -> f64 {
         let n = self.particles.len().max(1) as f64;
         let half_step = std::mem::size_of::<nalgebra::SVector<f64, D>>()
             + 16
             + std::mem::size_of::<Matrix3<f64>>();
-        let grid = 4 + 8 + 8 * 4;
+        let grid = 4 + 4 + 8 + 8 * 4;
         (self.memory_bytes() as f64 + (half_step as f64) * n + (grid * self.fields.len()) as f64)
             / n
     }
@@ -372,7 +384,7 @@ impl<const D: usize> Simulation<D> {
             .zip(p.density_kg_m3.par_iter())
             .zip(p.position_m.par_iter())
             .for_each(|(((h, m), rho), x)| {
-                *h = eta * (m / geometry.pair_density(x, *rho)).powf(1.0 / D as f64)
+                *h = eta * dimension_root::<D>(m / geometry.pair_density(x, *rho))
             });
     }
 
@@ -535,6 +547,19 @@ impl<const D: usize> Simulation<D> {
 
     fn check_finite(&self) -> Result<(), SphError> {
         let p = &self.particles;
+        // One branch-free pass over the fields (it vectorises); the particle is searched for
+        // only when something is not finite.
+        fn all_finite<'a>(values: impl Iterator<Item = &'a f64>) -> bool {
+            values.fold(true, |ok, x| ok & x.is_finite())
+        }
+        let clean = all_finite(p.position_m.iter().flat_map(|x| x.iter()))
+            & all_finite(p.velocity_m_s.iter().flat_map(|x| x.iter()))
+            & all_finite(p.density_kg_m3.iter())
+            & all_finite(p.energy_j_kg.iter())
+            & all_finite(p.deviator_pa.iter().flat_map(|x| x.iter()));
+        if clean {
+            return Ok(());
+        }
         for i in 0..p.len() {
             let field = if !p.position_m[i].iter().all(|x| x.is_finite()) {
                 Some("position_m")

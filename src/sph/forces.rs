@@ -40,6 +40,7 @@
 //! Each pair is evaluated once and adds to both its particles' sums in an order the cell grid
 //! fixes (`CellGrid::for_each_pair`): the result does not depend on the number of threads.
 
+use super::dimension_root;
 use super::geometry::{ring_radius_m, Geometry};
 use super::neighbours::{CellGrid, PairSum};
 use super::settings::{SphSettings, ViscosityForm};
@@ -69,6 +70,8 @@ pub struct PairFields<const D: usize> {
     pub entry_of_particle: Vec<u32>,
     /// The cell grid over the entries, numbered as they are.
     pub grid: CellGrid<D>,
+    /// The positions as made, before the cell ordering (a buffer kept between builds).
+    pub(super) unordered_positions: Vec<SVector<f64, D>>,
 }
 
 /// One particle's fields in the pair loop.
@@ -115,13 +118,15 @@ impl<const D: usize> PairFields<D> {
         self.position_m.is_empty()
     }
 
-    /// Heap memory of the arrays, the grid not counted [bytes].
+    /// Heap memory of the arrays and the grid [bytes].
     pub fn heap_bytes(&self) -> usize {
         vec_bytes(&self.position_m)
             + vec_bytes(&self.particle)
             + vec_bytes(&self.artificial_stress)
             + vec_bytes(&self.source)
             + vec_bytes(&self.entry_of_particle)
+            + self.grid.heap_bytes()
+            + vec_bytes(&self.unordered_positions)
     }
 }
 
@@ -164,7 +169,7 @@ impl<const D: usize> Default for Rates<D> {
 /// n = 4 with the kernel ratio at the mean spacing).
 const ARTIFICIAL_STRESS_EXPONENT: f64 = 4.0;
 
-/// The pair loop's per-entry sums, kept between evaluations so that a step allocates nothing.
+/// The pair loop's per-entry sums (its largest buffer), kept between evaluations.
 #[derive(Debug, Clone, Default)]
 pub struct PairScratch<const D: usize> {
     sums: Vec<PairSums<D>>,
@@ -252,10 +257,7 @@ pub fn compute_rates<const D: usize>(
         .for_each(|s| *s = PairSums::default());
     grid.for_each_pair(
         sums,
-        |i, j| {
-            // Two ghosts are rarely in range: test that after the distance.
-            pair_terms(i, j, fields, settings).filter(|_| is_real(i) || is_real(j))
-        },
+        |i, j| pair_terms(i, j, fields, settings, || is_real(i) || is_real(j)),
         |i, j, pair, sum_i, sum_j| {
             if is_real(i) {
                 add_side(i, j, 1.0, pair, fields, settings, sum_i);
@@ -283,20 +285,22 @@ fn wants_gradient<const D: usize>(p: &PairParticle<D>, settings: &SphSettings) -
     p.solid || settings.viscosity == ViscosityForm::Switch
 }
 
-/// The shared terms of pair (i, j), or None beyond the kernel's support.
+/// The shared terms of pair (i, j), or None beyond the kernel's support or where `wanted`,
+/// asked only within it, says no.
 #[inline(always)]
 fn pair_terms<const D: usize>(
     i: usize,
     j: usize,
     f: &PairFields<D>,
     settings: &SphSettings,
+    wanted: impl FnOnce() -> bool,
 ) -> Option<PairTerms<D>> {
     let r = f.position_m[i] - f.position_m[j];
     let r2 = r.norm_squared();
     let (p_i, p_j) = (&f.particle[i], &f.particle[j]);
     let h = 0.5 * (p_i.smoothing_length_m + p_j.smoothing_length_m);
     let support = SUPPORT_OVER_H * h;
-    if r2 >= support * support || r2 == 0.0 {
+    if r2 >= support * support || r2 == 0.0 || !wanted() {
         return None;
     }
     let kernel = settings.kernel;
@@ -451,7 +455,7 @@ fn add_side<const D: usize>(
     if settings.artificial_stress_epsilon > 0.0 && !pair.crack_face {
         // f_ij^n with the spacing of j's area, as Gray et al. (2001) take it per particle.
         let mut at_spacing = SVector::<f64, D>::zeros();
-        at_spacing[0] = area_j.powf(1.0 / D as f64);
+        at_spacing[0] = dimension_root::<D>(area_j);
         let ratio = pair.w / settings.kernel.w(&at_spacing, pair.h);
         force += (f.artificial_stress[i] + f.artificial_stress[j])
             * ratio.powf(ARTIFICIAL_STRESS_EXPONENT)
@@ -537,4 +541,125 @@ pub fn sum_densities<const D: usize>(
             let own = p_k.mass_kg * kernel.w(&SVector::<f64, D>::zeros(), p_k.smoothing_length_m);
             *rho = own + sums[grid.rank(k)];
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eos::ideal_gas::IdealGas;
+    use crate::material::elastic::LinearElastic;
+    use crate::sph::boundary::{MirrorKind, MirrorPlane};
+    use crate::sph::model::{FluidModel, MaterialModel, SolidModel};
+    use crate::sph::particles::Particles;
+    use crate::sph::settings::DensityMethod;
+    use crate::sph::solver::Simulation;
+
+    /// Gas over an elastic solid on a jittered lattice with a swirling velocity, a mirror at
+    /// y = 0 (and in r-z the axis): pairs of one and of two materials, real and ghost.
+    fn two_materials(settings: SphSettings) -> Simulation<2> {
+        let (n, dx) = (14, 1.0 / 14.0);
+        let mut p = Particles::default();
+        for k in 0..n * n {
+            let jitter = 0.15 * (((k * 7) % 11) as f64 / 11.0 - 0.5);
+            let x = SVector::<f64, 2>::new(
+                ((k % n) as f64 + 0.5 + jitter) * dx,
+                ((k / n) as f64 + 0.5) * dx,
+            );
+            let solid = x[1] < 0.4;
+            let v = SVector::<f64, 2>::new((3.0 * x[1]).sin(), -(2.0 * x[0]).cos()) * 0.2;
+            let rho = if solid { 1.0 } else { 0.5 + 0.1 * x[0] };
+            let mass = settings.geometry.cell_mass_kg(&x, rho, dx);
+            p.push(x, v, mass, rho, 2.5, u16::from(solid));
+        }
+        let materials: Vec<Box<dyn MaterialModel<2>>> = vec![
+            Box::new(FluidModel {
+                eos: IdealGas::new(1.4).unwrap(),
+                min_density_kg_m3: 0.0,
+            }),
+            Box::new(SolidModel::new(LinearElastic::new(1.0, 3.0, 1.0).unwrap())),
+        ];
+        let floor = MirrorPlane {
+            axis: 1,
+            position_m: 0.0,
+            material_above: true,
+            kind: MirrorKind::FreeSlip,
+        };
+        Simulation::new(p, materials, settings, vec![floor], vec![]).unwrap()
+    }
+
+    #[test]
+    fn each_pair_once_gives_each_particle_what_its_own_gather_gives() {
+        // The reference: every particle gathers over every entry, taking each pair as its
+        // first member (sign +1), with no grid; the pair loop takes each pair once and gives
+        // the second member its share with sign -1. A sign slip shows at O(1).
+        for geometry in [Geometry::Planar, Geometry::Axisymmetric] {
+            for settings in [
+                SphSettings {
+                    geometry,
+                    ..SphSettings::default()
+                },
+                SphSettings {
+                    geometry,
+                    viscosity: ViscosityForm::Switch,
+                    density_diffusion: 0.1,
+                    xsph_epsilon: 0.5,
+                    artificial_stress_epsilon: 0.3,
+                    gradient_correction: true,
+                    density: DensityMethod::Continuity,
+                    ..SphSettings::default()
+                },
+            ] {
+                let sim = two_materials(settings);
+                let (f, s, n) = (&sim.fields, &sim.settings, sim.particles.len());
+                let (mut rates, mut scratch) = (Vec::new(), PairScratch::default());
+                compute_rates(f, n, s, &mut rates, &mut scratch);
+                let gathered: Vec<Rates<2>> = (0..n)
+                    .map(|i| {
+                        let k = f.entry_of_particle[i] as usize;
+                        let mut sums = PairSums::default();
+                        for l in (0..f.len()).filter(|&l| l != k) {
+                            if let Some(pair) = pair_terms(k, l, f, s, || true) {
+                                add_side(k, l, 1.0, &pair, f, s, &mut sums);
+                            }
+                        }
+                        finish(k, &sums, f, s)
+                    })
+                    .collect();
+                let fields: [(&str, fn(&Rates<2>) -> Vec<f64>); 6] = [
+                    ("acceleration", |r| {
+                        r.acceleration_m_s2.iter().copied().collect()
+                    }),
+                    ("density rate", |r| vec![r.density_rate_kg_m3_s]),
+                    ("energy rate", |r| vec![r.energy_rate_w_kg]),
+                    ("velocity gradient", |r| {
+                        r.velocity_gradient_per_s.iter().copied().collect()
+                    }),
+                    ("xsph", |r| r.xsph_m_s.iter().copied().collect()),
+                    ("radial moment and mu", |r| {
+                        vec![r.radial_moment, r.max_viscous_mu_m_s]
+                    }),
+                ];
+                for (name, values) in fields {
+                    let scale = gathered
+                        .iter()
+                        .flat_map(values)
+                        .fold(0.0f64, |a, x| a.max(x.abs()));
+                    // XSPH and the radial moment are zero where switched off (planar, default).
+                    let always_present = !matches!(name, "xsph" | "radial moment and mu");
+                    assert!(
+                        scale > 0.0 || !always_present,
+                        "{name}: all zero in {geometry:?}"
+                    );
+                    for (once, gather) in rates.iter().zip(&gathered) {
+                        for (a, b) in values(once).into_iter().zip(values(gather)) {
+                            assert!(
+                                (a - b).abs() <= 1e-12 * scale,
+                                "{name} in {geometry:?}: {a} against {b}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

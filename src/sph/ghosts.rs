@@ -1,6 +1,6 @@
 //! The pair loop's fields: the real particles with their stress term and artificial
-//! stress, then the ghosts each mirror plane makes of them (a plane mirrors the ghosts of the
-//! planes before it too, so the corner between two planes is filled). In the axisymmetric
+//! stress, and the ghosts each mirror plane makes of them (a plane mirrors the ghosts of the
+//! planes before it too, so the corner between two planes is filled), all in cell order. In the axisymmetric
 //! geometry the density the pair loop sums is the areal density eta = 2 pi r rho and the stress
 //! term sigma / rho (`super::geometry`).
 
@@ -81,7 +81,9 @@ impl<const D: usize> Simulation<D> {
         let p = &self.particles;
         let geometry = self.settings.geometry;
         let mut f = std::mem::take(&mut self.fields);
-        let mut positions = std::mem::take(&mut f.position_m);
+        // The last build's grid goes first: one grid at a time at the peak.
+        f.grid = CellGrid::default();
+        let mut positions = std::mem::take(&mut f.unordered_positions);
         positions.clear();
         positions.extend_from_slice(&p.position_m);
         // The ghosts' entries (few); the real particles' are made once they are ordered.
@@ -153,6 +155,7 @@ impl<const D: usize> Simulation<D> {
         f.entry_of_particle
             .extend((0..n).map(|i| grid.rank(i) as u32));
         f.grid = grid.renumbered_in_cell_order();
+        f.unordered_positions = positions;
         self.fields = f;
     }
 }

@@ -105,3 +105,13 @@ pub enum SphError {
         time_s: f64,
     },
 }
+
+/// x^(1/D): the spacing of a particle of volume (in 2-D area, in 1-D length) x [m].
+#[inline]
+pub(crate) fn dimension_root<const D: usize>(x: f64) -> f64 {
+    match D {
+        1 => x,
+        2 => x.sqrt(),
+        _ => x.cbrt(),
+    }
+}

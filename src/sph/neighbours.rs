@@ -29,12 +29,6 @@ impl PairSum for f64 {
     }
 }
 
-impl PairSum for usize {
-    fn merge(&mut self, other: &Self) {
-        *self += other;
-    }
-}
-
 /// A cell list over a set of positions.
 #[derive(Debug, Clone)]
 pub struct CellGrid<const D: usize> {
@@ -139,6 +133,11 @@ impl<const D: usize> CellGrid<D> {
     #[inline]
     pub fn rank(&self, i: usize) -> usize {
         self.rank[i] as usize
+    }
+
+    /// Heap memory [bytes].
+    pub fn heap_bytes(&self) -> usize {
+        (self.cell_start.len() + self.sorted.len() + self.rank.len()) * std::mem::size_of::<u32>()
     }
 
     /// The points in cell order: `cell_order()[k]` is the k-th.
@@ -364,6 +363,12 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    impl PairSum for usize {
+        fn merge(&mut self, other: &Self) {
+            *self += other;
+        }
+    }
+
     fn brute_force<const D: usize>(
         positions: &[SVector<f64, D>],
         x: &SVector<f64, D>,
@@ -430,6 +435,7 @@ mod tests {
                 let seen = std::sync::Mutex::new(&mut visits);
                 let mut sums = vec![0usize; n];
                 grid.for_each_pair(&mut sums, |_, _| Some(()), |i, j, _, sum_i, sum_j| {
+                    assert_ne!(i, j, "a point paired with itself");
                     let (lo, hi) = (i.min(j), i.max(j));
                     seen.lock().unwrap()[lo * n + hi] += 1;
                     *sum_i += 1;

@@ -15,7 +15,7 @@ use super::geometry::{ring_radius_m, Geometry};
 use super::model::MaterialModel;
 use super::particles::Particles;
 pub use super::settings::{DensityMethod, SphSettings};
-use super::SphError;
+use super::{dimension_root, SphError};
 use nalgebra::{Matrix3, SVector};
 use rayon::prelude::*;
 
@@ -62,16 +62,6 @@ pub struct Simulation<const D: usize> {
     /// Mass the inflows brought and the outflows removed [kg].
     pub(super) inflow_mass_kg: f64,
     pub(super) outflow_mass_kg: f64,
-}
-
-/// x^(1/D): the spacing of a particle of volume (or area, length) x [m].
-#[inline]
-fn dimension_root<const D: usize>(x: f64) -> f64 {
-    match D {
-        1 => x,
-        2 => x.sqrt(),
-        _ => x.cbrt(),
-    }
 }
 
 /// Checks material ids and the fields a run starts from; `offset` numbers the particles as they
@@ -281,9 +271,10 @@ impl<const D: usize> Simulation<D> {
         self.boundary_work_j
     }
 
-    /// Heap memory of the particles, pair fields and pair sums with ghosts, rates and material
-    /// history [bytes]. Not counted: the half-step copy of v, rho, e and S (a buffer that fills on the
-    /// first step) and the cell grid a step builds, which `peak_bytes_per_particle` adds.
+    /// Heap memory of the particles, pair fields (with their cell grid) and pair sums with
+    /// ghosts, rates and material history [bytes]. Not counted: the half-step copy of v, rho, e
+    /// and S (a buffer that fills on the first step) and the grid build's own temporaries, which
+    /// `peak_bytes_per_particle` adds.
     pub fn memory_bytes(&self) -> usize {
         use super::vec_bytes;
         self.particles.heap_bytes()
@@ -301,14 +292,17 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Memory per particle at the peak of a step [bytes]: `memory_bytes` plus the half-step copy
-    /// (v, rho, e, S) and the cell grid (index, rank and key per point, at most 8 cell starts).
+    /// (v, rho, e, S) and the grid build's temporaries (a cell key per point and a copy of the
+    /// cell starts, at most 8 per point).
     pub fn peak_bytes_per_particle(&self) -> f64 {
         let n = self.particles.len().max(1) as f64;
         let half_step = std::mem::size_of::<nalgebra::SVector<f64, D>>()
             + 16
             + std::mem::size_of::<Matrix3<f64>>();
-        let grid = 4 + 4 + 8 + 8 * 4;
-        (self.memory_bytes() as f64 + (half_step as f64) * n + (grid * self.fields.len()) as f64)
+        let grid_build = 8 + 8 * 4;
+        (self.memory_bytes() as f64
+            + (half_step as f64) * n
+            + (grid_build * self.fields.len()) as f64)
             / n
     }
 

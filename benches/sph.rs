@@ -2,7 +2,9 @@
 //! neighbour-grid build and one full solid-mechanics step (material update, ghosts-free pair
 //! loop, deviatoric rate, leapfrog), on 1 and 2 threads. Throughput is in particles per second,
 //! so one step of N particles at T seconds reads N / T particle-steps/s.
-//! `ROCKJET_BENCH_SIZES=10000,100000` limits the sizes (default 10k, 100k, 1M).
+//! `ROCKJET_BENCH_SIZES=10000,100000` limits the sizes (default 10k, 100k, 1M);
+//! `ROCKJET_BENCH_SHUFFLE=1` numbers the particles in a fixed pseudo-random order instead of
+//! the lattice's, as a jet run's become (rows join at the inlet, splash leaves).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nalgebra::{SVector, Vector3};
@@ -24,11 +26,27 @@ fn sizes() -> Vec<usize> {
         .unwrap_or_else(|| vec![10_000, 100_000, 1_000_000])
 }
 
+/// The lattice indices 0..n, in order or (`ROCKJET_BENCH_SHUFFLE` set) shuffled by a fixed
+/// linear congruential sequence.
+fn numbering(n: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..n).collect();
+    if std::env::var_os("ROCKJET_BENCH_SHUFFLE").is_some() {
+        let mut state = 12345u64;
+        for i in (1..n).rev() {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            order.swap(i, (state >> 33) as usize % (i + 1));
+        }
+    }
+    order
+}
+
 /// A cube of about `n` particles with a small deterministic velocity field.
 fn lattice(n: usize) -> Particles<3> {
     let side = (n as f64).cbrt().round() as usize;
     let mut p = Particles::default();
-    for k in 0..side * side * side {
+    for k in numbering(side * side * side) {
         let (a, b, c) = (k % side, (k / side) % side, k / (side * side));
         let x = Vector3::new(a as f64, b as f64, c as f64) * SPACING_M;
         let v = Vector3::new(

@@ -6,8 +6,9 @@
 //! which keeps each cell's members in index order: a query visits neighbours in one fixed
 //! order, whatever the thread count, and sums over them are bitwise reproducible.
 //!
-//! [`CellGrid::for_each_pair`] visits each pair once (a half stencil, as in Allen & Tildesley
-//! 2017, Computer Simulation of Liquids, section 5.3.2, but over cells of half a radius) and
+//! [`CellGrid::for_each_pair`] visits each pair once (the half stencil of molecular dynamics'
+//! cell lists, Allen & Tildesley, Computer Simulation of Liquids, 2nd ed. 2017, over cells of
+//! half a radius) and
 //! stays deterministic on any number of threads: the cells are cut into slabs `reach` cells
 //! thick along the grid's longest axis, so that a slab's pairs reach at most into the next slab;
 //! the even slabs run in parallel, then the odd ones, each slab in its fixed cell order. Every

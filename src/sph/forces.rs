@@ -239,8 +239,8 @@ struct PairTerms<const D: usize> {
 }
 
 /// Rates of the `real` particles of `fields`, in the particles' order; ghosts are read, not
-/// updated. `scratch` is a buffer kept between calls. Each pair is evaluated once (`CellGrid::for_each_pair`): its shared terms, then each real
-/// side's share of them.
+/// updated. `scratch` is a buffer kept between calls. Each pair is evaluated once
+/// (`CellGrid::for_each_pair`): its shared terms, then each real side's share of them.
 pub fn compute_rates<const D: usize>(
     fields: &PairFields<D>,
     real: usize,
@@ -248,14 +248,14 @@ pub fn compute_rates<const D: usize>(
     rates: &mut Vec<Rates<D>>,
     scratch: &mut PairScratch<D>,
 ) {
-    let grid = &fields.grid;
     let is_real = |k: usize| (fields.source[k] as usize) < real;
+    // The fields are numbered in the grid's cell order, so entry k's sum is sums[k].
     let sums = &mut scratch.sums;
     sums.resize(fields.len(), PairSums::default());
     sums.par_iter_mut()
         .with_min_len(1024)
         .for_each(|s| *s = PairSums::default());
-    grid.for_each_pair(
+    fields.grid.for_each_pair(
         sums,
         |i, j| pair_terms(i, j, fields, settings, || is_real(i) || is_real(j)),
         |i, j, pair, sum_i, sum_j| {
@@ -274,7 +274,7 @@ pub fn compute_rates<const D: usize>(
         .with_min_len(256)
         .for_each(|(i, out)| {
             let k = fields.entry_of_particle[i] as usize;
-            *out = finish(k, &sums[grid.rank(k)], fields, settings)
+            *out = finish(k, &sums[k], fields, settings)
         });
 }
 
@@ -509,16 +509,17 @@ fn finish<const D: usize>(
 }
 
 /// Summation density rho_i = sum_j m_j W(x_i - x_j, h_ij) (self included) of the `real`
-/// particles of `fields`, in the particles' order (Monaghan 1992 eq. 2.6), each pair evaluated once.
+/// particles of `fields`, in the particles' order (Monaghan 1992 eq. 2.6), each pair evaluated
+/// once.
 pub fn sum_densities<const D: usize>(
     fields: &PairFields<D>,
     real: usize,
     kernel: KernelKind,
     density: &mut [f64],
 ) {
-    let grid = &fields.grid;
+    // The fields are numbered in the grid's cell order, so entry k's sum is sums[k].
     let mut sums = vec![0.0; fields.len()];
-    grid.for_each_pair(
+    fields.grid.for_each_pair(
         &mut sums,
         |i, j| {
             let r = fields.position_m[i] - fields.position_m[j];
@@ -539,7 +540,7 @@ pub fn sum_densities<const D: usize>(
             let k = fields.entry_of_particle[i] as usize;
             let p_k = &fields.particle[k];
             let own = p_k.mass_kg * kernel.w(&SVector::<f64, D>::zeros(), p_k.smoothing_length_m);
-            *rho = own + sums[grid.rank(k)];
+            *rho = own + sums[k];
         });
 }
 
@@ -625,7 +626,8 @@ mod tests {
                         finish(k, &sums, f, s)
                     })
                     .collect();
-                let fields: [(&str, fn(&Rates<2>) -> Vec<f64>); 6] = [
+                type Components = fn(&Rates<2>) -> Vec<f64>;
+                let fields: [(&str, Components); 6] = [
                     ("acceleration", |r| {
                         r.acceleration_m_s2.iter().copied().collect()
                     }),

@@ -1,8 +1,8 @@
 //! The pair loop's fields: the real particles with their stress term and artificial
 //! stress, and the ghosts each mirror plane makes of them (a plane mirrors the ghosts of the
-//! planes before it too, so the corner between two planes is filled), all in cell order. In the axisymmetric
-//! geometry the density the pair loop sums is the areal density eta = 2 pi r rho and the stress
-//! term sigma / rho (`super::geometry`).
+//! planes before it too, so the corner between two planes is filled), all in cell order. In
+//! the axisymmetric geometry the density the pair loop sums is the areal density
+//! eta = 2 pi r rho and the stress term sigma / rho (`super::geometry`).
 
 use super::forces::PairParticle;
 use super::geometry::{ring_radius_m, Geometry};

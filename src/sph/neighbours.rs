@@ -425,10 +425,15 @@ mod tests {
             points in prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0, -0.3f64..0.3), 2..300),
             radius in 0.05f64..0.8,
         ) {
-            fn check<const D: usize>(points: &[(f64, f64, f64)], radius: f64) -> Result<(), TestCaseError> {
+            fn check<const D: usize>(
+                points: &[(f64, f64, f64)],
+                radius: f64,
+            ) -> Result<(), TestCaseError> {
                 let positions: Vec<SVector<f64, D>> = points
                     .iter()
-                    .map(|&(a, b, c)| SVector::<f64, D>::from_iterator([a, b, c].into_iter().take(D)))
+                    .map(|&(a, b, c)| {
+                        SVector::<f64, D>::from_iterator([a, b, c].into_iter().take(D))
+                    })
                     .collect();
                 let grid = CellGrid::build(&positions, radius);
                 let n = positions.len();

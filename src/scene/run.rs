@@ -12,6 +12,10 @@
 //! - the pit by the intact-surface rule ([`crate::morphology::pit_profile`]) on bins of two
 //!   spacings (a crack one particle column wide is not a pit), out to the boundary zone, with
 //!   its measures (the W-index's axis zone is then r < 4 spacings);
+//! - the same without bins, by the rules of `verification/claims-v2.md`
+//!   ([`crate::morphology::columns`]): the pit of ring columns one spacing wide with widths
+//!   interpolated between them and an axis zone r < R_jet / 2, the fractured length connected to
+//!   the impact region, and the failed volume outside the boundary zone;
 //! - the energy budget and the effective stress at the probes.
 //!
 //! The boundary zone is the two spacings next to the block's side and bottom faces: the
@@ -20,6 +24,9 @@
 //! count and volume include it (they are the seed's whole-block totals).
 
 use super::{JetInflow, ProbePoint, ResolvedScene, RockDomain, SceneError, ROCK};
+use crate::morphology::columns::{
+    column_depths, connected_fracture, measure_columns, ColumnPit, FractureReach,
+};
 use crate::morphology::{measure_pit, pit_profile, PitMeasures, RockPoint};
 use crate::sph::checkpoint::{fnv1a, CheckpointError};
 use crate::sph::solver::Simulation;
@@ -46,6 +53,16 @@ pub struct Observation {
     pub debris_count: usize,
     /// The pit by the intact-surface rule, with its measures.
     pub pit: PitMeasures,
+    /// The pit by the bin-free column rule ([`crate::morphology::columns`]) out to the boundary
+    /// zone, its axis zone r < R_jet / 2.
+    pub pit_columns: ColumnPit,
+    /// The fractured length connected to the impact region
+    /// ([`crate::morphology::columns::connected_fracture`]), outside the boundary zone.
+    pub connected_fracture: FractureReach,
+    /// Volume of the failed rock in the domain outside the boundary zone, at its reference
+    /// density [m^3, or m^2 per unit thickness in 2-D] (the zone's is the rest of
+    /// `failed_volume_m3`).
+    pub failed_volume_outside_zone_m3: f64,
     /// Kinetic energy of all particles [J].
     pub kinetic_energy_j: f64,
     /// Internal energy sum m e of all particles [J].
@@ -92,6 +109,8 @@ pub struct JetRun<const D: usize> {
     /// The jet inflow that feeds it.
     pub inflow: JetInflow<D>,
     domain: RockDomain,
+    /// The jet's radius [m]: the impact region and the axis zone of the column measures.
+    jet_radius_m: f64,
     probes: Vec<ProbePoint>,
     rock_particles: usize,
     /// Mass at t = 0 [kg] (of the fresh build; the flows since are the simulation's own, kept in
@@ -118,6 +137,7 @@ impl<const D: usize> JetRun<D> {
             sim,
             inflow,
             domain: scene.domain,
+            jet_radius_m: scene.jet_radius_m,
             probes: scene.probes.clone(),
             rock_particles,
             initial_mass_kg,
@@ -246,13 +266,20 @@ impl<const D: usize> JetRun<D> {
             .collect();
         let dx = self.spacing_m();
         let deepest = self.domain.depth_m - BOUNDARY_ZONE_SPACINGS * dx;
+        let outside_zone = |i: usize| {
+            lateral(&p.position_m[i]) < self.inner_radius_m() && -p.position_m[i][D - 1] < deepest
+        };
+        let reference_volume = |i: usize| p.mass_kg[i] / self.domain.rock_density_kg_m3;
+        let columns = column_depths(&self.rock_points(), dx, self.inner_radius_m(), deepest);
+        let failed_outside_zone: Vec<SVector<f64, D>> = failed
+            .iter()
+            .filter(|&&i| outside_zone(i))
+            .map(|&i| p.position_m[i])
+            .collect();
         Observation {
             time_s: self.sim.time_s(),
             failed_count: failed.len(),
-            failed_volume_m3: failed
-                .iter()
-                .map(|&i| p.mass_kg[i] / self.domain.rock_density_kg_m3)
-                .sum(),
+            failed_volume_m3: failed.iter().map(|&i| reference_volume(i)).sum(),
             fractured_length_m: failed
                 .iter()
                 .filter(|&&i| lateral(&p.position_m[i]) < self.inner_radius_m())
@@ -262,6 +289,19 @@ impl<const D: usize> JetRun<D> {
                 .fold(0.0, f64::max),
             debris_count: self.rock_particles - rock.len(),
             pit: measure_pit(&self.pit_profile(), self.pit_bin_m()),
+            pit_columns: measure_columns(&columns, dx, self.jet_radius_m),
+            connected_fracture: connected_fracture(
+                &failed_outside_zone,
+                &columns,
+                dx,
+                self.jet_radius_m,
+                deepest,
+            ),
+            failed_volume_outside_zone_m3: failed
+                .iter()
+                .filter(|&&i| outside_zone(i))
+                .map(|&i| reference_volume(i))
+                .sum(),
             kinetic_energy_j: p.kinetic_energy_j(),
             internal_energy_j: p.internal_energy_j(),
             boundary_work_j: self.sim.boundary_work_j(),

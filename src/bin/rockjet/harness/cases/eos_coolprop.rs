@@ -118,6 +118,16 @@ fn fluid_of(name: &str) -> Option<FluidKind> {
     }
 }
 
+/// The data lines of the committed file, counted as text (not by the CSV reader that the case
+/// compares through): the case must read every one of them.
+fn committed_states() -> usize {
+    STATES
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .count()
+}
+
 /// The errors of one state; solver failures land in `error` with NaN errors.
 fn compare(kind: FluidKind, r: &Reference) -> ErrorRow {
     let fluid = kind.fluid();
@@ -258,7 +268,10 @@ impl Case for EosCoolprop {
             .filter(|r| r.error.is_empty() && r.phase_rockjet != r.phase_coolprop)
             .count();
         Ok(vec![
-            Metric::new("states", errors.len() as f64),
+            Metric::new(
+                "states_unread",
+                committed_states().saturating_sub(errors.len()) as f64,
+            ),
             Metric::new("failed_states", failed as f64),
             Metric::new("phase_mismatches", phase_mismatches as f64),
             Metric::new("rho_rel_error_max", max(|r| r.rho_rel_error)),
@@ -438,5 +451,25 @@ impl EosCoolprop {
             )?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_committed_file_holds_the_states_issue_3_asks_for() {
+        // At least 500 CO2 and 300 water states (generate.py draws 700 and 350).
+        let count = |fluid: &str| {
+            STATES
+                .lines()
+                .skip(1)
+                .filter(|l| l.split(',').next() == Some(fluid))
+                .count()
+        };
+        assert!(count("CO2") >= 500, "{} CO2 states", count("CO2"));
+        assert!(count("Water") >= 300, "{} water states", count("Water"));
+        assert_eq!(committed_states(), count("CO2") + count("Water"));
     }
 }

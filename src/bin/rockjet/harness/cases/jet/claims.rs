@@ -13,6 +13,38 @@ struct ClaimRow {
     verdict: &'static str,
 }
 
+/// The rules the verdicts follow; its table's first column names every claim.
+const CLAIMS_MD: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/verification/claims.md"
+));
+
+/// The verdicts claims.md allows.
+const VERDICTS: [&str; 3] = ["reproduced", "not reproduced", "inconclusive"];
+
+/// The claims of the first table in `md` whose header starts with `| claim |`.
+fn listed_claims(md: &str) -> Vec<&str> {
+    md.lines()
+        .skip_while(|l| !l.starts_with("| claim |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .filter_map(|l| l.split('|').nth(1).map(str::trim))
+        .collect()
+}
+
+/// Claims listed in `md` without a row, and rows whose verdict is not one claims.md allows.
+fn claims_missing(md: &str, rows: &[ClaimRow]) -> usize {
+    let unlisted = listed_claims(md)
+        .iter()
+        .filter(|&&name| !rows.iter().any(|r| r.claim == name))
+        .count();
+    unlisted
+        + rows
+            .iter()
+            .filter(|r| !VERDICTS.contains(&r.verdict))
+            .count()
+}
+
 /// claims.md's verdict from each variant's (label, holds) pairs.
 fn verdict(tests: &[(String, Option<bool>)]) -> &'static str {
     let decided: Vec<bool> = tests.iter().filter_map(|t| t.1).collect();
@@ -165,7 +197,7 @@ fn claims(store: &RunStore, mode: Mode) -> Vec<ClaimRow> {
         claim("CO2 volume above water's", "CO2 > water", "fractured volume of CO2 > water's at 330 K, paired EOS choices, same resolution", volumes),
         claim("volume maximum at 340 K", "340 K", "fractured volume largest at 340 K among 320-360 K, strictly", peak(|r| r.fractured_volume_m2() * 1e6, |_| 0.0)),
         claim("length maximum at 340 K", "340 K", "fractured length largest at 340 K by more than half a spacing", peak(|r| r.last().map_or(f64::NAN, |o| o.fractured_length_m * 1e3), |r| 0.5 * r.variant.spacing_mm)),
-        claim("three stages with breaks near 200 and 400 us", "200 us, 400 us", "three-stage fit of failed count vs seed time: breaks within 50 us of 200 and 400 us, middle stage steepest", stage_tests),
+        claim("three stages, breaks near 200 and 400 us", "200 us, 400 us", "three-stage fit of failed count vs seed time: breaks within 50 us of 200 and 400 us, middle stage steepest", stage_tests),
         claim("depth 1.36 cm at 240 us", "1.36 cm", "pit depth at seed time 240 us (CO2 340 K) within 20 % of 1.36 cm", at_240(|o| o.pit.depth_max_m, 0.0136)),
         claim("width 0.6 cm at 240 us", "0.6 cm", "pit surface width at seed time 240 us (CO2 340 K) within 20 % of 0.6 cm", at_240(|o| o.pit.width_surface_m, 0.006)),
         claim("plum-blossom rim (3-D)", "plum-blossom rim", "3-D full domain: dominant rim mode k >= 3 with amplitude >= 0.1", vec![("not run: needs the 3-D full-domain case, which no mode runs yet (a quarter holds only even modes)".into(), None)]),
@@ -199,13 +231,108 @@ impl Case for SeedClaims {
         if let Some(parent) = ctx.dir.parent() {
             write_atomic(&parent.join("claims.csv"), &bytes)?;
         }
-        Ok(vec![Metric::new("claims", rows.len() as f64)])
+        Ok(vec![Metric::new(
+            "claims_missing",
+            claims_missing(CLAIMS_MD, &rows) as f64,
+        )])
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::synthetic::{record, Shows};
     use super::*;
+
+    /// Failed count against seed time [us]: none before the arrival, then three stages of
+    /// slopes 1, 3 and 0.5 per us with breaks at 200 and 400 us.
+    fn three_stages(seed_us: f64) -> f64 {
+        let t = seed_us.max(100.0);
+        (t.min(200.0) - 100.0)
+            + 3.0 * (t.clamp(200.0, 400.0) - 200.0)
+            + 0.5 * (t.max(400.0) - 400.0)
+    }
+
+    /// The pit depth at seed time `seed_us` [m]: 1 cm at 235 us and 2 cm at 245 us, the
+    /// samples around 240 us, so only their interpolation (1.5 cm) is within 20 % of 1.36 cm.
+    fn depth_rising(seed_us: f64) -> f64 {
+        0.01 + 0.001 * (seed_us - 235.0)
+    }
+
+    /// A quick-mode run table with hand-computed verdicts (each in the comment of its claim).
+    fn synthetic_store() -> RunStore {
+        let mut records = Vec::new();
+        for v in sweep_variants(Mode::Quick) {
+            let at_340 = v.temperature_k == 340;
+            records.push(record(
+                v,
+                &Shows {
+                    failed_count: three_stages,
+                    // Volume [m^2]: 340 K the largest by 8 mm^2 (320-360 K: 9, 10, 20, 11, 12).
+                    volume_m2: 1e-6
+                        * [9.0, 10.0, 20.0, 11.0, 12.0][((v.temperature_k - 320) / 10) as usize],
+                    // Length: 340 K longer by 0.4 spacings only, under the half-spacing margin.
+                    length_m: 5e-3 + if at_340 { 0.4e-3 * v.spacing_mm } else { 0.0 },
+                    depth_m: depth_rising,
+                    // Width 3 mm against the seed's 6 mm: 50 % off.
+                    width_m: 3e-3,
+                    // W-shaped CO2.
+                    w_index: 1.3,
+                },
+            ));
+        }
+        for (k, v) in at_temperature(FluidKind::Water, 330, Mode::Quick)
+            .into_iter()
+            .enumerate()
+        {
+            records.push(record(
+                v,
+                &Shows {
+                    failed_count: three_stages,
+                    // Water below CO2's 10 mm^2 in every pair but the last (tabulated, 1.0 mm).
+                    volume_m2: if k == 5 { 12e-6 } else { 8e-6 },
+                    length_m: 5e-3,
+                    depth_m: depth_rising,
+                    width_m: 3e-3,
+                    // W-shaped water: not the seed's V.
+                    w_index: 1.3,
+                },
+            ));
+        }
+        RunStore::holding(records)
+    }
+
+    #[test]
+    fn hand_computed_verdicts_of_a_synthetic_run_table() {
+        let rows = claims(&synthetic_store(), Mode::Quick);
+        let verdicts: Vec<(&str, &str)> = rows.iter().map(|r| (r.claim, r.verdict)).collect();
+        assert_eq!(
+            verdicts,
+            [
+                ("W-shaped CO2 pit", "reproduced"),
+                ("V-shaped water pit", "not reproduced"),
+                ("CO2 volume above water's", "inconclusive"),
+                ("volume maximum at 340 K", "reproduced"),
+                ("length maximum at 340 K", "not reproduced"),
+                ("three stages, breaks near 200 and 400 us", "reproduced"),
+                ("depth 1.36 cm at 240 us", "reproduced"),
+                ("width 0.6 cm at 240 us", "not reproduced"),
+                ("plum-blossom rim (3-D)", "inconclusive"),
+            ]
+        );
+        // The interpolated depth at 240 us is written into the measured column.
+        assert!(rows[6].measured.contains("1.50 cm"), "{}", rows[6].measured);
+        assert_eq!(claims_missing(CLAIMS_MD, &rows), 0);
+    }
+
+    #[test]
+    fn a_claim_without_a_row_or_a_verdict_outside_claims_md_is_missing() {
+        assert_eq!(listed_claims(CLAIMS_MD).len(), 9);
+        let mut rows = claims(&synthetic_store(), Mode::Quick);
+        rows.pop();
+        assert_eq!(claims_missing(CLAIMS_MD, &rows), 1);
+        rows[0].verdict = "probably";
+        assert_eq!(claims_missing(CLAIMS_MD, &rows), 2);
+    }
 
     fn tests_of(holds: &[Option<bool>]) -> Vec<(String, Option<bool>)> {
         holds.iter().map(|h| (String::new(), *h)).collect()

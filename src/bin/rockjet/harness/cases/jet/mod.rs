@@ -109,6 +109,8 @@ struct Record {
     arrival_s: f64,
     profile: Vec<(f64, f64)>,
     wall_s: f64,
+    /// The energy budget's largest drift over the run (every 10 us), relative to the kinetic
+    /// energy the jet had brought by then.
     energy_error: f64,
     mass_error: f64,
     /// Why the run stopped early, if it did.
@@ -179,8 +181,31 @@ fn at_temperature(fluid: FluidKind, temperature_k: u32, mode: Mode) -> Vec<Varia
     out
 }
 
+/// Variants (fluid, temperature, EOS) whose finished runs do not cover every spacing of the
+/// study: each must have finished at every one, and the study must have at least two.
+fn variants_unstudied(records: &[Arc<Record>], mode: Mode) -> usize {
+    let listed = spacings_mm(mode);
+    let mut groups: Vec<(Variant, Vec<f64>)> = Vec::new();
+    for r in records {
+        let same = |v: &Variant| {
+            v.fluid == r.variant.fluid
+                && v.temperature_k == r.variant.temperature_k
+                && v.eos == r.variant.eos
+        };
+        let finished = r.error.is_none().then_some(r.variant.spacing_mm);
+        match groups.iter_mut().find(|(v, _)| same(v)) {
+            Some((_, spacings)) => spacings.extend(finished),
+            None => groups.push((r.variant, finished.into_iter().collect())),
+        }
+    }
+    groups
+        .iter()
+        .filter(|(_, done)| listed.len() < 2 || listed.iter().any(|s| !done.contains(s)))
+        .count()
+}
+
 /// The health metrics every jet case gates on.
-fn health(records: &[Arc<Record>]) -> Vec<Metric> {
+fn health(records: &[Arc<Record>], mode: Mode) -> Vec<Metric> {
     let failed = records.iter().filter(|r| r.error.is_some()).count();
     let finished: Vec<&Arc<Record>> = records.iter().filter(|r| r.error.is_none()).collect();
     let worst = |pick: fn(&Record) -> f64| {
@@ -192,14 +217,14 @@ fn health(records: &[Arc<Record>]) -> Vec<Metric> {
             }
         })
     };
-    let mut spacings: Vec<f64> = finished.iter().map(|r| r.variant.spacing_mm).collect();
-    spacings.sort_by(f64::total_cmp);
-    spacings.dedup();
     vec![
         Metric::new("runs_stopped", failed as f64),
         Metric::new("energy_error_max", worst(|r| r.energy_error)),
         Metric::new("mass_error_max", worst(|r| r.mass_error)),
-        Metric::new("resolutions", spacings.len() as f64),
+        Metric::new(
+            "variants_unstudied",
+            variants_unstudied(records, mode) as f64,
+        ),
     ]
 }
 
@@ -220,6 +245,18 @@ struct RunRow {
     pit_area_m2: f64,
     w_index: f64,
     shape: String,
+    /// The bin-free measures of claims-v2.md (`rockjet::morphology::columns`), reported beside
+    /// the v1 ones that decide today's verdicts.
+    columns_pit_depth_m: f64,
+    columns_pit_depth_capped: bool,
+    columns_width_surface_m: f64,
+    columns_width_surface_capped: bool,
+    columns_width_half_depth_m: f64,
+    columns_w_index: f64,
+    columns_shape: String,
+    connected_fractured_length_m: f64,
+    connected_fractured_length_resolvable: bool,
+    failed_volume_outside_zone_m2: f64,
     energy_error: f64,
     mass_error: f64,
     stopped: String,
@@ -246,6 +283,25 @@ fn run_rows(records: &[Arc<Record>]) -> Vec<RunRow> {
                 pit_area_m2: pick(|o| o.pit.area_2d_m2),
                 w_index: pick(|o| o.pit.w_index),
                 shape: last.map_or("none".into(), |o| format!("{:?}", o.pit.shape)),
+                columns_pit_depth_m: pick(|o| o.pit_columns.depth_max_m),
+                columns_pit_depth_capped: last.is_some_and(|o| o.pit_columns.capped),
+                columns_width_surface_m: pick(|o| o.pit_columns.width_surface_m),
+                columns_width_surface_capped: last
+                    .is_some_and(|o| o.pit_columns.width_surface_capped),
+                columns_width_half_depth_m: pick(|o| o.pit_columns.width_half_depth_m),
+                columns_w_index: pick(|o| o.pit_columns.w_index),
+                columns_shape: last.map_or("none".into(), |o| {
+                    match (o.pit_columns.resolvable, o.pit_columns.shape) {
+                        (false, PitShape::NoPit) | (true, _) => {
+                            format!("{:?}", o.pit_columns.shape)
+                        }
+                        (false, _) => "not resolvable".into(),
+                    }
+                }),
+                connected_fractured_length_m: pick(|o| o.connected_fracture.length_m),
+                connected_fractured_length_resolvable: last
+                    .is_some_and(|o| o.connected_fracture.resolvable),
+                failed_volume_outside_zone_m2: pick(|o| o.failed_volume_outside_zone_m3),
                 energy_error: r.energy_error,
                 mass_error: r.mass_error,
                 stopped: r.error.clone().unwrap_or_default(),
@@ -296,5 +352,102 @@ fn stage_fit_row(r: &Record) -> StageFitRow {
         slope1_per_us: get(&|f| f.slopes[0]),
         slope2_per_us: get(&|f| f.slopes[1]),
         slope3_per_us: get(&|f| f.slopes[2]),
+    }
+}
+
+/// Synthetic run tables for the tests of the claim predicates and the health metrics.
+#[cfg(test)]
+mod synthetic {
+    use super::*;
+    use rockjet::morphology::columns::{connected_fracture, measure_columns};
+    use rockjet::morphology::{measure_pit, PitMeasures};
+
+    /// What a synthetic variant shows at seed time `seed_us` [us].
+    pub(super) struct Shows {
+        pub failed_count: fn(f64) -> f64,
+        pub volume_m2: f64,
+        pub length_m: f64,
+        pub depth_m: fn(f64) -> f64,
+        pub width_m: f64,
+        pub w_index: f64,
+    }
+
+    fn pit(depth_m: f64, width_m: f64, w_index: f64) -> PitMeasures {
+        PitMeasures {
+            depth_max_m: depth_m,
+            width_surface_m: width_m,
+            w_index,
+            shape: PitShape::of(depth_m, w_index),
+            ..measure_pit(&[], 1.0)
+        }
+    }
+
+    /// A finished record of `variant`: its jet arrives at 105 us of run time, so the samples
+    /// every 10 us fall at seed times 5 us off the round numbers (240 us lies between two).
+    pub(super) fn record(variant: Variant, shows: &Shows) -> Arc<Record> {
+        let arrival_s = 105e-6;
+        let series = (0..=56)
+            .map(|k| {
+                let time_s = k as f64 * SAMPLE_US * 1e-6;
+                let seed_us = (time_s - arrival_s) * 1e6 + SEED_ARRIVAL_US;
+                Observation {
+                    time_s,
+                    failed_count: (shows.failed_count)(seed_us).round() as usize,
+                    failed_volume_m3: shows.volume_m2,
+                    fractured_length_m: shows.length_m,
+                    debris_count: 0,
+                    pit: pit((shows.depth_m)(seed_us), shows.width_m, shows.w_index),
+                    pit_columns: measure_columns(&[], 1e-3, 4e-3),
+                    connected_fracture: connected_fracture::<2>(&[], &[], 1e-3, 4e-3, 1.0),
+                    failed_volume_outside_zone_m3: shows.volume_m2,
+                    kinetic_energy_j: 0.0,
+                    internal_energy_j: 0.0,
+                    boundary_work_j: 0.0,
+                    energy_budget_j: 0.0,
+                    inflow_energy_j: 0.0,
+                    inflow_kinetic_energy_j: 1.0,
+                    probe_stress_pa: Vec::new(),
+                }
+            })
+            .collect();
+        Arc::new(Record {
+            variant,
+            series,
+            arrival_s,
+            profile: Vec::new(),
+            wall_s: 0.0,
+            energy_error: 0.0,
+            mass_error: 0.0,
+            error: None,
+            frames: Vec::new(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::synthetic::{record, Shows};
+    use super::*;
+
+    #[test]
+    fn a_variant_missing_a_spacing_is_unstudied() {
+        let shows = Shows {
+            failed_count: |_| 0.0,
+            volume_m2: 0.0,
+            length_m: 0.0,
+            depth_m: |_| 0.0,
+            width_m: 0.0,
+            w_index: 1.0,
+        };
+        let variants = at_temperature(FluidKind::Water, 330, Mode::Quick);
+        let records: Vec<Arc<Record>> = variants.iter().map(|&v| record(v, &shows)).collect();
+        assert_eq!(variants_unstudied(&records, Mode::Quick), 0);
+        let mut stopped = (*records[1]).clone();
+        stopped.error = Some("stopped".into());
+        let mut with_stop = records.clone();
+        with_stop[1] = Arc::new(stopped);
+        assert_eq!(variants_unstudied(&with_stop, Mode::Quick), 1);
+        // One spacing of a variant never run at all.
+        assert_eq!(variants_unstudied(&records[1..], Mode::Quick), 1);
     }
 }

@@ -116,6 +116,6 @@ impl Case for JetDamageStages {
                 write_animation(&ctx.dir.join(name), &frames, 200)?;
             }
         }
-        Ok(health(&records))
+        Ok(health(&records, ctx.mode))
     }
 }

@@ -3,10 +3,18 @@
 
 use super::{Record, Variant, SAMPLE_US, SEED_ARRIVAL_US, SEED_END_US};
 use rayon::prelude::*;
-use rockjet::scene::JetRun;
+use rockjet::scene::{JetRun, Observation};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
+
+/// The energy budget's drift from `start` to `now` over the kinetic energy the jet has brought
+/// so far (its particles at the start and the rows since); NaN stays NaN, so a non-finite budget
+/// fails the gate.
+fn energy_error(start: &Observation, now: &Observation) -> f64 {
+    let scale = start.kinetic_energy_j + now.inflow_kinetic_energy_j;
+    (now.energy_budget_j - start.energy_budget_j).abs() / scale
+}
 
 fn run_variant(variant: Variant) -> Record {
     let started = Instant::now();
@@ -29,20 +37,24 @@ fn run_variant(variant: Variant) -> Record {
         let start = run.observe();
         record.series.push(start.clone());
         record.frames.push(run.damage_slice());
+        record.energy_error = 0.0;
         let mut k = 1;
         loop {
             let t = (k as f64 * SAMPLE_US * 1e-6).min(end_s);
             run.advance_to(t, |_| {}).map_err(|e| e.to_string())?;
-            record.series.push(run.observe());
+            let now = run.observe();
+            let drift = energy_error(&start, &now);
+            // f64::max would drop a NaN; a NaN budget must stay visible.
+            if drift.is_nan() || drift > record.energy_error {
+                record.energy_error = drift;
+            }
+            record.series.push(now);
             record.frames.push(run.damage_slice());
             if t >= end_s {
                 break;
             }
             k += 1;
         }
-        let end = record.series.last().expect("pushed");
-        record.energy_error =
-            (end.energy_budget_j - start.energy_budget_j).abs() / end.inflow_kinetic_energy_j;
         record.mass_error = run.mass_balance_error();
         record.profile = run.pit_profile();
         Ok(())
@@ -76,5 +88,16 @@ impl RunStore {
             map.insert(record.variant.key(), Arc::new(record));
         }
         variants.iter().map(|v| map[&v.key()].clone()).collect()
+    }
+}
+
+#[cfg(test)]
+impl RunStore {
+    /// A store that already holds `records` (synthetic run tables for tests).
+    pub(super) fn holding(records: Vec<Arc<Record>>) -> Self {
+        let done = records.into_iter().map(|r| (r.variant.key(), r)).collect();
+        Self {
+            done: Mutex::new(done),
+        }
     }
 }

@@ -54,7 +54,7 @@ impl Case for JetTemperatureSweep {
             .write(&ctx.dir.join(file))?;
         }
         speed_accuracy(ctx, &records)?;
-        Ok(health(&records))
+        Ok(health(&records, ctx.mode))
     }
 }
 

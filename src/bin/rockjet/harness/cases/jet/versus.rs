@@ -60,6 +60,6 @@ impl Case for JetScco2VsWater {
                 .collect(),
         }
         .write(&ctx.dir.join("profiles.png"))?;
-        Ok(health(&records))
+        Ok(health(&records, ctx.mode))
     }
 }

@@ -36,6 +36,12 @@
 //!   (hinge basis 1, t, (t - t1)+, (t - t2)+; every pair of interior sample times tried), with
 //!   the range of each break time over which the profiled residual stays within one standard
 //!   error of the minimum (delta chi^2 = 1 with sigma^2 = SSE_min / (n - 4)).
+//!
+//! [`columns`] measures the pit and the fracture without bins (in physical units: column depths,
+//! widths interpolated between columns, an axis zone of fixed length, the fracture connected to
+//! the impact), by the rules of `verification/claims-v2.md`.
+
+pub mod columns;
 
 use nalgebra::{Matrix4, Vector4};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -60,6 +66,21 @@ pub enum PitShape {
     Undecided,
     /// No pit (the profile is 0 everywhere).
     NoPit,
+}
+
+impl PitShape {
+    /// The class of a pit `depth_max_m` [m] deep with W-index `w_index` [-].
+    pub fn of(depth_max_m: f64, w_index: f64) -> Self {
+        if depth_max_m == 0.0 {
+            Self::NoPit
+        } else if w_index >= W_THRESHOLD {
+            Self::W
+        } else if w_index <= V_THRESHOLD {
+            Self::V
+        } else {
+            Self::Undecided
+        }
+    }
 }
 
 /// One rock point for [`pit_profile`].
@@ -176,15 +197,6 @@ pub fn measure_pit(profile: &[(f64, f64)], bin_m: f64) -> PitMeasures {
     } else {
         f64::INFINITY
     };
-    let shape = if depth_max == 0.0 {
-        PitShape::NoPit
-    } else if w_index >= W_THRESHOLD {
-        PitShape::W
-    } else if w_index <= V_THRESHOLD {
-        PitShape::V
-    } else {
-        PitShape::Undecided
-    };
     PitMeasures {
         depth_max_m: depth_max,
         depth_on_axis_m: on_axis,
@@ -193,7 +205,7 @@ pub fn measure_pit(profile: &[(f64, f64)], bin_m: f64) -> PitMeasures {
         area_2d_m2: 2.0 * profile.iter().map(|p| p.1 * bin_m).sum::<f64>(),
         volume_axisymmetric_m3: profile.iter().map(|p| p.1 * 2.0 * PI * p.0 * bin_m).sum(),
         w_index,
-        shape,
+        shape: PitShape::of(depth_max, w_index),
     }
 }
 

@@ -1,0 +1,421 @@
+//! The pit and the fracture in physical units, independent of any bin width: the measures of
+//! `verification/claims-v2.md` ("Metrics, in physical units"), written there before this code.
+//!
+//! - Depth profile d(r): the rock points in ring columns one spacing dx wide (column k holds the
+//!   points with k dx <= r < (k + 1) dx, the lattice column at (k + 1/2) dx). Going down a column
+//!   from the original surface, d is where the damage, interpolated linearly between the point
+//!   centres, first falls below 1. A failed point has D = 1 and an intact one D < 1, so that is
+//!   the centre of the deepest failed point above the first intact one; a row gone above the
+//!   first intact point (washed out) counts as failed at its centre, the intact point's depth
+//!   less dx. A column intact at its top reads 0. Points more than dx/2 above the original
+//!   surface (thrown chunks) are not the column. A column with no intact point above the cap
+//!   (the block's depth less its boundary zone) reads the cap and is flagged.
+//! - Pit depth: the largest d. Widths: twice the largest r at which d, interpolated linearly in r
+//!   between the column centres, is at least dx/2 (at the surface) and at least half the pit
+//!   depth (at half depth). The width moves continuously with the columns' depths, not in steps
+//!   of a bin.
+//! - W-index: the largest d over the columns at r >= R_jet / 2 over the mean d of those at
+//!   r < R_jet / 2 (the axis zone a fixed length, the same feature at every spacing); the shape
+//!   thresholds are those of the module above. A pit shallower than 2 dx is not resolvable.
+//! - Fractured length: the largest depth of the lower edge (centre + dx/2) of a failed point
+//!   connected to the impact region through failed points within 1.5 dx of each other; only
+//!   points above the cap count. The impact region is the failed rock the jet's pit exposes
+//!   within R_jet of the axis: failed points there less than dx below their column's depth d
+//!   (below the surface itself where there is no pit). Within one spacing of the cap the length
+//!   is not resolvable. (claims-v2.md first said "at the surface"; once the pit has formed the
+//!   failed rock at the surface has been washed out, and the first runs found no impact region
+//!   at all: the rule was replaced before any v2 verdict, claims-v2.md says so.)
+
+use super::{PitShape, RockPoint, MAX_BINS};
+use nalgebra::SVector;
+use std::collections::HashMap;
+
+/// One ring column's depth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColumnDepth {
+    /// The column's centre, (k + 1/2) dx [m].
+    pub r_m: f64,
+    /// Depth d of the pit at the column [m].
+    pub depth_m: f64,
+    /// Whether the column failed down to the cap (d is the cap, a lower bound).
+    pub capped: bool,
+}
+
+/// d(r) on the ring columns of one spacing `spacing_m` [m] from the axis to `radius_m` [m], with
+/// the cap `cap_m` [m] (module doc). A length that is not finite and positive, or more than
+/// [`MAX_BINS`] columns, gives no columns.
+pub fn column_depths(
+    points: &[RockPoint],
+    spacing_m: f64,
+    radius_m: f64,
+    cap_m: f64,
+) -> Vec<ColumnDepth> {
+    let positive = |x: f64| x.is_finite() && x > 0.0;
+    if !(positive(spacing_m) && positive(radius_m) && positive(cap_m))
+        || radius_m / spacing_m > MAX_BINS as f64
+    {
+        return Vec::new();
+    }
+    let dx = spacing_m;
+    let count = (radius_m / dx).ceil().max(1.0) as usize;
+    let mut columns: Vec<Vec<(f64, bool)>> = vec![Vec::new(); count];
+    for p in points {
+        let in_column = p.r_m.is_finite() && p.depth_m.is_finite() && p.r_m >= 0.0;
+        if in_column && p.r_m < radius_m && p.depth_m >= -0.5 * dx && p.depth_m < cap_m {
+            columns[((p.r_m / dx) as usize).min(count - 1)].push((p.depth_m, p.failed));
+        }
+    }
+    columns
+        .iter_mut()
+        .enumerate()
+        .map(|(k, column)| {
+            column.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let r_m = (k as f64 + 0.5) * dx;
+            let first_intact = column.iter().position(|&(_, failed)| !failed);
+            match first_intact {
+                Some(i) => {
+                    let gone_above = column[i].0 - dx;
+                    let failed_above = i.checked_sub(1).map_or(0.0, |j| column[j].0);
+                    ColumnDepth {
+                        r_m,
+                        depth_m: gone_above.max(failed_above).max(0.0),
+                        capped: false,
+                    }
+                }
+                None => ColumnDepth {
+                    r_m,
+                    depth_m: cap_m,
+                    capped: true,
+                },
+            }
+        })
+        .collect()
+}
+
+/// The pit's measures from its columns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColumnPit {
+    /// Largest column depth [m].
+    pub depth_max_m: f64,
+    /// Full width at the surface (d >= dx/2), interpolated between columns [m].
+    pub width_surface_m: f64,
+    /// Whether the surface width reaches the outermost column (the measured range's edge: the
+    /// width is a lower bound).
+    pub width_surface_capped: bool,
+    /// Full width at half the pit depth, interpolated between columns [m].
+    pub width_half_depth_m: f64,
+    /// Largest depth at r >= R_jet / 2 over the mean depth at r < R_jet / 2 [-] (infinite when
+    /// the axis zone is intact, NaN without a pit).
+    pub w_index: f64,
+    /// The shape class the W-index gives ([`PitShape::NoPit`] without a pit).
+    pub shape: PitShape,
+    /// Whether the pit is at least two spacings deep (its shape can be told).
+    pub resolvable: bool,
+    /// Whether the deepest column failed down to the cap (the depth is a lower bound).
+    pub capped: bool,
+}
+
+/// Twice the largest r at which the columns' depth, linear in r between their centres, is at
+/// least `level_m` [m]; 0 if none is.
+fn width_at_m(columns: &[ColumnDepth], level_m: f64) -> f64 {
+    let Some(k) = outermost_at(columns, level_m) else {
+        return 0.0;
+    };
+    let here = columns[k];
+    let r = match columns.get(k + 1) {
+        // The next column is shallower than the level: the crossing lies between the two.
+        Some(next) => {
+            here.r_m
+                + (here.depth_m - level_m) / (here.depth_m - next.depth_m) * (next.r_m - here.r_m)
+        }
+        None => here.r_m,
+    };
+    2.0 * r
+}
+
+/// The outermost column at least `level_m` [m] deep.
+fn outermost_at(columns: &[ColumnDepth], level_m: f64) -> Option<usize> {
+    columns.iter().rposition(|c| c.depth_m >= level_m)
+}
+
+/// The pit's depth, widths and shape from its columns (module doc); `spacing_m` [m] is the
+/// columns' width and `jet_radius_m` [m] sets the axis zone r < R_jet / 2.
+pub fn measure_columns(columns: &[ColumnDepth], spacing_m: f64, jet_radius_m: f64) -> ColumnPit {
+    let deepest = columns
+        .iter()
+        .copied()
+        .fold(None::<ColumnDepth>, |best, c| match best {
+            Some(b) if b.depth_m >= c.depth_m => Some(b),
+            _ => Some(c),
+        });
+    let depth_max = deepest.map_or(0.0, |c| c.depth_m);
+    let axis_zone = |c: &&ColumnDepth| c.r_m < 0.5 * jet_radius_m;
+    let axis: Vec<f64> = columns
+        .iter()
+        .filter(axis_zone)
+        .map(|c| c.depth_m)
+        .collect();
+    let off_axis = columns
+        .iter()
+        .filter(|c| !axis_zone(c))
+        .map(|c| c.depth_m)
+        .fold(0.0, f64::max);
+    let axis_mean = axis.iter().sum::<f64>() / axis.len() as f64;
+    let w_index = if depth_max == 0.0 {
+        f64::NAN
+    } else if axis_mean > 0.0 {
+        off_axis / axis_mean
+    } else {
+        f64::INFINITY
+    };
+    ColumnPit {
+        depth_max_m: depth_max,
+        width_surface_m: width_at_m(columns, 0.5 * spacing_m),
+        width_surface_capped: outermost_at(columns, 0.5 * spacing_m)
+            .is_some_and(|k| k + 1 == columns.len()),
+        width_half_depth_m: if depth_max > 0.0 {
+            width_at_m(columns, 0.5 * depth_max)
+        } else {
+            0.0
+        },
+        w_index,
+        shape: PitShape::of(depth_max, w_index),
+        resolvable: depth_max >= 2.0 * spacing_m,
+        capped: deepest.is_some_and(|c| c.capped),
+    }
+}
+
+/// The fracture connected to the impact region.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FractureReach {
+    /// Largest depth of a connected failed point's lower edge [m] (0 without one).
+    pub length_m: f64,
+    /// False when the length is within one spacing of the cap.
+    pub resolvable: bool,
+}
+
+/// Integer cell of `x` on a grid of `cell_m` [m].
+fn cell_of<const D: usize>(x: &SVector<f64, D>, cell_m: f64) -> [i64; D] {
+    std::array::from_fn(|a| (x[a] / cell_m).floor() as i64)
+}
+
+/// The fractured length (module doc) of the failed points `failed` (positions, the last axis
+/// up, the surface at 0) below the pit of `columns` ([`column_depths`] with the same spacing
+/// and cap), with spacing `spacing_m`, jet radius `jet_radius_m` and cap `cap_m` [m].
+/// Non-finite positions are skipped.
+pub fn connected_fracture<const D: usize>(
+    failed: &[SVector<f64, D>],
+    columns: &[ColumnDepth],
+    spacing_m: f64,
+    jet_radius_m: f64,
+    cap_m: f64,
+) -> FractureReach {
+    let dx = spacing_m;
+    // The pit's depth at distance r from the axis (0 beyond the columns).
+    let pit_floor = |r: f64| columns.get((r / dx) as usize).map_or(0.0, |c| c.depth_m);
+    let depth = |x: &SVector<f64, D>| -x[D - 1];
+    let lateral = |x: &SVector<f64, D>| x.rows(0, D - 1).norm();
+    let points: Vec<&SVector<f64, D>> = failed
+        .iter()
+        .filter(|x| x.iter().all(|v| v.is_finite()) && depth(x) < cap_m)
+        .collect();
+    let link = 1.5 * dx;
+    let mut grid: HashMap<[i64; D], Vec<usize>> = HashMap::new();
+    for (i, x) in points.iter().enumerate() {
+        grid.entry(cell_of(x, link)).or_default().push(i);
+    }
+    let mut reached = vec![false; points.len()];
+    let mut front: Vec<usize> = (0..points.len())
+        .filter(|&i| {
+            let r = lateral(points[i]);
+            r < jet_radius_m && depth(points[i]) < pit_floor(r) + dx
+        })
+        .collect();
+    front.iter().for_each(|&i| reached[i] = true);
+    let mut length: f64 = 0.0;
+    while let Some(i) = front.pop() {
+        length = length.max(depth(points[i]) + 0.5 * dx);
+        let home = cell_of(points[i], link);
+        for offset in 0..3usize.pow(D as u32) {
+            let cell: [i64; D] =
+                std::array::from_fn(|a| home[a] + (offset / 3usize.pow(a as u32) % 3) as i64 - 1);
+            for &j in grid.get(&cell).into_iter().flatten() {
+                if !reached[j] && (points[i] - points[j]).norm() <= link {
+                    reached[j] = true;
+                    front.push(j);
+                }
+            }
+        }
+    }
+    FractureReach {
+        length_m: length,
+        resolvable: cap_m - length >= dx * (1.0 - 1e-9),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DX: f64 = 1e-3;
+
+    /// A lattice column at r = (k + 1/2) dx, rows at (j + 1/2) dx, `failed_rows` of them failed
+    /// from the top, the first `gone_rows` removed.
+    fn column(k: usize, rows: usize, failed_rows: usize, gone_rows: usize) -> Vec<RockPoint> {
+        (gone_rows..rows)
+            .map(|j| RockPoint {
+                r_m: (k as f64 + 0.5) * DX,
+                depth_m: (j as f64 + 0.5) * DX,
+                failed: j < failed_rows,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_column_reads_the_centre_of_its_deepest_failed_or_gone_row_above_the_first_intact() {
+        let points: Vec<RockPoint> = [
+            column(0, 20, 0, 0),  // intact: 0
+            column(1, 20, 3, 0),  // three failed rows: the third's centre, 2.5 dx
+            column(2, 20, 3, 2),  // two gone, one failed: the same
+            column(3, 20, 0, 4),  // four gone, intact below: the fourth's centre, 3.5 dx
+            column(4, 20, 20, 0), // failed through: the cap, flagged
+        ]
+        .concat();
+        let columns = column_depths(&points, DX, 5.0 * DX, 18.0 * DX);
+        let depths: Vec<f64> = columns.iter().map(|c| c.depth_m / DX).collect();
+        for (got, want) in depths.iter().zip([0.0, 2.5, 2.5, 3.5, 18.0]) {
+            assert!((got - want).abs() < 1e-9, "{depths:?}");
+        }
+        assert_eq!(
+            columns.iter().map(|c| c.capped).collect::<Vec<_>>(),
+            [false, false, false, false, true]
+        );
+        // A chunk thrown above the surface is not the column's top.
+        let mut thrown = column(0, 20, 0, 0);
+        thrown[0].depth_m = -2.0 * DX;
+        thrown[0].failed = false;
+        thrown[1].failed = true;
+        let c = column_depths(&thrown, DX, DX, 18.0 * DX);
+        assert!((c[0].depth_m / DX - 1.5).abs() < 1e-9, "{c:?}");
+    }
+
+    #[test]
+    fn widths_interpolate_between_columns_and_move_continuously() {
+        let columns = |outer_depth_m: f64| -> Vec<ColumnDepth> {
+            [4.0 * DX, 4.0 * DX, 3.0 * DX, outer_depth_m, 0.0]
+                .iter()
+                .enumerate()
+                .map(|(k, &d)| ColumnDepth {
+                    r_m: (k as f64 + 0.5) * DX,
+                    depth_m: d,
+                    capped: false,
+                })
+                .collect()
+        };
+        // Column 3 at 1 dx, column 4 at 0: d = dx/2 at r = 3.5 dx + 0.5 dx = 4 dx.
+        let pit = measure_columns(&columns(DX), DX, 8.0 * DX);
+        assert!((pit.width_surface_m / DX - 8.0).abs() < 1e-9, "{pit:?}");
+        assert!(!pit.width_surface_capped);
+        // Deep to the outermost column: the width is the range's, flagged.
+        let mut wide = columns(DX);
+        wide[4].depth_m = DX;
+        let edge = measure_columns(&wide, DX, 8.0 * DX);
+        assert!((edge.width_surface_m / DX - 9.0).abs() < 1e-9 && edge.width_surface_capped);
+        // Half depth 2 dx between column 2 (3 dx) and 3 (1 dx): r = 2.5 dx + 0.5 dx.
+        assert!((pit.width_half_depth_m / DX - 6.0).abs() < 1e-9, "{pit:?}");
+        // A shallower outer column moves the width by a fraction of a spacing, not a bin.
+        let shallower = measure_columns(&columns(0.75 * DX), DX, 8.0 * DX);
+        let moved = (pit.width_surface_m - shallower.width_surface_m) / DX;
+        assert!(moved > 0.0 && moved < 1.0, "{moved}");
+    }
+
+    #[test]
+    fn the_w_index_compares_the_flanks_with_the_mean_of_a_fixed_axis_zone() {
+        // Jet radius 8 dx: the axis zone is the columns at r < 4 dx (four of them).
+        let depths = [2.0, 2.0, 2.0, 2.0, 3.0, 2.0, 0.0];
+        let columns: Vec<ColumnDepth> = depths
+            .iter()
+            .enumerate()
+            .map(|(k, &d)| ColumnDepth {
+                r_m: (k as f64 + 0.5) * DX,
+                depth_m: d * DX,
+                capped: false,
+            })
+            .collect();
+        let pit = measure_columns(&columns, DX, 8.0 * DX);
+        assert!((pit.w_index - 1.5).abs() < 1e-12);
+        assert_eq!(pit.shape, PitShape::W);
+        assert!(pit.resolvable && !pit.capped);
+        // The same depths at a jet radius of 2 dx: the axis zone is column 0 alone.
+        let narrow = measure_columns(&columns, DX, 2.0 * DX);
+        assert!((narrow.w_index - 1.5).abs() < 1e-12);
+        // A pit one spacing deep has no shape to tell.
+        let shallow: Vec<ColumnDepth> = columns
+            .iter()
+            .map(|c| ColumnDepth {
+                depth_m: c.depth_m / 3.0,
+                ..*c
+            })
+            .collect();
+        assert!(!measure_columns(&shallow, DX, 8.0 * DX).resolvable);
+        assert_eq!(measure_columns(&[], DX, 8.0 * DX).shape, PitShape::NoPit);
+    }
+
+    #[test]
+    fn the_fractured_length_follows_only_cracks_connected_to_the_impact() {
+        let at = |r: f64, depth: f64| SVector::<f64, 2>::from([r * DX, -depth * DX]);
+        // A crack from the surface on the axis down to 5.5 dx (lower edge 6 dx), and a deeper
+        // spall zone at 10.5-12.5 dx that no failed path reaches.
+        let mut failed: Vec<SVector<f64, 2>> = (0..6).map(|j| at(0.5, j as f64 + 0.5)).collect();
+        failed.extend((10..13).map(|j| at(0.5, j as f64 + 0.5)));
+        let reach = connected_fracture(&failed, &[], DX, 4.0 * DX, 18.0 * DX);
+        assert!((reach.length_m / DX - 6.0).abs() < 1e-9, "{reach:?}");
+        assert!(reach.resolvable);
+        // A diagonal step of sqrt(2) dx still connects; a gap of 2 dx does not.
+        failed.push(at(1.5, 6.5));
+        let reach = connected_fracture(&failed, &[], DX, 4.0 * DX, 18.0 * DX);
+        assert!((reach.length_m / DX - 7.0).abs() < 1e-9, "{reach:?}");
+        // Failed through to the cap: not resolvable.
+        let through: Vec<SVector<f64, 2>> = (0..18).map(|j| at(0.5, j as f64 + 0.5)).collect();
+        let reach = connected_fracture(&through, &[], DX, 4.0 * DX, 18.0 * DX);
+        assert!((reach.length_m / DX - 18.0).abs() < 1e-9 && !reach.resolvable);
+        // No failed point at the surface near the axis: nothing is connected.
+        let buried = [at(0.5, 5.5), at(0.5, 6.5)];
+        assert_eq!(
+            connected_fracture(&buried, &[], DX, 4.0 * DX, 18.0 * DX).length_m,
+            0.0
+        );
+        // The same points at the floor of a pit washed out to 5 dx at the axis: they are the
+        // impact region.
+        let pit: Vec<ColumnDepth> = (0..8)
+            .map(|k| ColumnDepth {
+                r_m: (k as f64 + 0.5) * DX,
+                depth_m: if k == 0 { 5.0 * DX } else { 0.0 },
+                capped: false,
+            })
+            .collect();
+        let reach = connected_fracture(&buried, &pit, DX, 4.0 * DX, 18.0 * DX);
+        assert!((reach.length_m / DX - 7.0).abs() < 1e-9, "{reach:?}");
+        // Beyond the jet radius a pit's floor is not the impact region.
+        let far = [at(5.5, 5.5), at(5.5, 6.5)];
+        let mut far_pit = pit.clone();
+        far_pit[5].depth_m = 5.0 * DX;
+        assert_eq!(
+            connected_fracture(&far, &far_pit, DX, 4.0 * DX, 18.0 * DX).length_m,
+            0.0
+        );
+    }
+
+    #[test]
+    fn the_3d_fracture_connects_across_the_lattice_diagonals() {
+        let at =
+            |x: f64, y: f64, depth: f64| SVector::<f64, 3>::from([x * DX, y * DX, -depth * DX]);
+        let failed = [at(0.5, 0.5, 0.5), at(1.5, 1.5, 1.5), at(2.5, 2.5, 2.5)];
+        // Cube diagonals are sqrt(3) dx = 1.73 dx apart: beyond the 1.5 dx link.
+        let reach = connected_fracture(&failed, &[], DX, 4.0 * DX, 18.0 * DX);
+        assert!((reach.length_m / DX - 1.0).abs() < 1e-9, "{reach:?}");
+        let face = [at(0.5, 0.5, 0.5), at(1.5, 0.5, 1.5), at(1.5, 1.5, 2.5)];
+        let reach = connected_fracture(&face, &[], DX, 4.0 * DX, 18.0 * DX);
+        assert!((reach.length_m / DX - 3.0).abs() < 1e-9, "{reach:?}");
+    }
+}

@@ -78,8 +78,9 @@ fn resume<const D: usize>(
     let extra = run
         .restore_checkpoint(&bytes)
         .map_err(|e| refuse(e.to_string()))?;
-    OutputState::from_words(&extra, probes)
-        .ok_or_else(|| refuse("its output bookkeeping is corrupt".into()))
+    OutputState::from_words(&extra, probes).ok_or_else(|| {
+        refuse("its output bookkeeping is corrupt or was written by an older rockjet".into())
+    })
 }
 
 #[derive(Serialize)]
@@ -92,6 +93,13 @@ struct Row {
     pit_depth_m: f64,
     pit_width_m: f64,
     pit_w_index: f64,
+    /// The bin-free measures (`rockjet::morphology::columns`): pit depth, surface width and
+    /// W-index of ring columns one spacing wide, and the fractured length connected to the
+    /// impact [m, -].
+    columns_pit_depth_m: f64,
+    columns_width_surface_m: f64,
+    columns_w_index: f64,
+    connected_fractured_length_m: f64,
     kinetic_energy_j_m: f64,
     internal_energy_j_m: f64,
     boundary_work_j_m: f64,
@@ -102,7 +110,11 @@ struct Row {
 }
 
 /// Words of one row in a checkpoint, before its probes.
-const ROW_WORDS: usize = 12;
+const ROW_WORDS: usize = 16;
+
+/// The first word of the output bookkeeping: the row layout. Its bits are a NaN, which the
+/// first word of an older layout (a finite time) never is.
+const OUTPUT_LAYOUT: u64 = 0x7ff8_0000_0000_0002;
 
 impl Row {
     fn to_words(&self, out: &mut Vec<u64>) {
@@ -115,6 +127,10 @@ impl Row {
             self.pit_depth_m,
             self.pit_width_m,
             self.pit_w_index,
+            self.columns_pit_depth_m,
+            self.columns_width_surface_m,
+            self.columns_w_index,
+            self.connected_fractured_length_m,
             self.kinetic_energy_j_m,
             self.internal_energy_j_m,
             self.boundary_work_j_m,
@@ -136,10 +152,14 @@ impl Row {
             pit_depth_m: f(5),
             pit_width_m: f(6),
             pit_w_index: f(7),
-            kinetic_energy_j_m: f(8),
-            internal_energy_j_m: f(9),
-            boundary_work_j_m: f(10),
-            energy_budget_j_m: f(11),
+            columns_pit_depth_m: f(8),
+            columns_width_surface_m: f(9),
+            columns_w_index: f(10),
+            connected_fractured_length_m: f(11),
+            kinetic_energy_j_m: f(12),
+            internal_energy_j_m: f(13),
+            boundary_work_j_m: f(14),
+            energy_budget_j_m: f(15),
             probe_stress_pa: w[ROW_WORDS..].iter().map(|&x| f64::from_bits(x)).collect(),
         }
     }
@@ -173,7 +193,11 @@ struct OutputState {
 
 impl OutputState {
     fn to_words(&self) -> Vec<u64> {
-        let mut w = vec![self.next_s.to_bits(), self.checkpoint_s.to_bits()];
+        let mut w = vec![
+            OUTPUT_LAYOUT,
+            self.next_s.to_bits(),
+            self.checkpoint_s.to_bits(),
+        ];
         for row in &self.rows {
             row.to_words(&mut w);
         }
@@ -181,15 +205,18 @@ impl OutputState {
     }
 
     fn from_words(w: &[u64], probes: usize) -> Option<Self> {
-        let (head, rows) = w.split_at_checked(2)?;
+        let (head, rows) = w.split_at_checked(3)?;
+        if head[0] != OUTPUT_LAYOUT {
+            return None;
+        }
         let finite = |x: u64| Some(f64::from_bits(x)).filter(|x| x.is_finite());
         let row_words = ROW_WORDS + probes;
         if rows.is_empty() || rows.len() % row_words != 0 {
             return None;
         }
         Some(OutputState {
-            next_s: finite(head[0])?,
-            checkpoint_s: finite(head[1])?,
+            next_s: finite(head[1])?,
+            checkpoint_s: finite(head[2])?,
             rows: rows.chunks_exact(row_words).map(Row::from_words).collect(),
         })
     }
@@ -285,6 +312,10 @@ fn run_in<const D: usize>(
                 pit_depth_m: o.pit.depth_max_m,
                 pit_width_m: o.pit.width_surface_m,
                 pit_w_index: o.pit.w_index,
+                columns_pit_depth_m: o.pit_columns.depth_max_m,
+                columns_width_surface_m: o.pit_columns.width_surface_m,
+                columns_w_index: o.pit_columns.w_index,
+                connected_fractured_length_m: o.connected_fracture.length_m,
                 kinetic_energy_j_m: o.kinetic_energy_j,
                 internal_energy_j_m: o.internal_energy_j,
                 boundary_work_j_m: o.boundary_work_j,
@@ -405,4 +436,52 @@ fn damage_pictures(out: &Path, rows: &[Row], spacing_m: f64, animate: bool) -> a
         write_animation(&out.join("damage.gif"), &frames, 200)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(time_s: f64, probes: usize) -> Row {
+        let x = |k: usize| time_s + k as f64;
+        Row {
+            time_s,
+            failed_count: 3,
+            failed_volume_m2: x(1),
+            fractured_length_m: x(2),
+            debris_count: 4,
+            pit_depth_m: x(3),
+            pit_width_m: x(4),
+            pit_w_index: x(5),
+            columns_pit_depth_m: x(6),
+            columns_width_surface_m: x(7),
+            columns_w_index: x(8),
+            connected_fractured_length_m: x(9),
+            kinetic_energy_j_m: x(10),
+            internal_energy_j_m: x(11),
+            boundary_work_j_m: x(12),
+            energy_budget_j_m: x(13),
+            probe_stress_pa: (0..probes).map(|k| x(20 + k)).collect(),
+        }
+    }
+
+    #[test]
+    fn the_output_bookkeeping_round_trips_and_refuses_an_older_layout() {
+        let state = OutputState {
+            next_s: 2e-6,
+            checkpoint_s: 1e-6,
+            rows: vec![row(0.0, 2), row(1e-6, 2)],
+        };
+        let words = state.to_words();
+        let back = OutputState::from_words(&words, 2).expect("round trip");
+        assert_eq!((back.next_s, back.checkpoint_s), (2e-6, 1e-6));
+        let again: Vec<u64> = back.to_words();
+        assert_eq!(again, words);
+        // The layout before the bin-free columns: no layout word, 12 words a row.
+        let mut older = vec![2e-6f64.to_bits(), 1e-6f64.to_bits()];
+        older.extend(std::iter::repeat_n(0u64, 2 * (12 + 2)));
+        assert!(OutputState::from_words(&older, 2).is_none());
+        // Nor may the probes' count disagree with the rows.
+        assert!(OutputState::from_words(&words, 3).is_none());
+    }
 }

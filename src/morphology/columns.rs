@@ -7,19 +7,21 @@
 //!   centres, first falls below 1. A failed point has D = 1 and an intact one D < 1, so that is
 //!   the centre of the deepest failed point above the first intact one; a row gone above the
 //!   first intact point (washed out) counts as failed at its centre, the intact point's depth
-//!   less dx. A column intact at its top reads 0. Points more than dx/2 above the original
+//!   less dx. A column intact at its top reads 0 (an intact top point pushed down by more than
+//!   dx, as in compaction, reads that push less dx). Points more than dx/2 above the original
 //!   surface (thrown chunks) are not the column. A column with no intact point above the cap
 //!   (the block's depth less its boundary zone) reads the cap and is flagged.
 //! - Pit depth: the largest d. Widths: twice the largest r at which d, interpolated linearly in r
 //!   between the column centres, is at least dx/2 (at the surface) and at least half the pit
 //!   depth (at half depth). The width moves continuously with the columns' depths, not in steps
 //!   of a bin.
-//! - W-index: the largest d over the columns at r >= R_jet / 2 over the mean d of those at
-//!   r < R_jet / 2 (the axis zone a fixed length, the same feature at every spacing); the shape
-//!   thresholds are those of the module above. A pit shallower than 2 dx is not resolvable.
+//! - W-index: the largest d over the columns reaching beyond R_jet / 2 over the mean of d on
+//!   0 <= r < R_jet / 2, each column weighted by the length of its overlap with that zone (the
+//!   axis zone a fixed length, the same feature at every spacing); the shape thresholds are those
+//!   of the module above. A pit shallower than 2 dx is not resolvable.
 //! - Fractured length: the largest depth of the lower edge (centre + dx/2) of a failed point
 //!   connected to the impact region through failed points within 1.5 dx of each other; only
-//!   points above the cap count. The impact region is the failed rock the jet's pit exposes
+//!   points above the cap, and not thrown above the surface (as for the columns), count. The impact region is the failed rock the jet's pit exposes
 //!   within R_jet of the axis: failed points there less than dx below their column's depth d
 //!   (below the surface itself where there is no pit). Within one spacing of the cap the length
 //!   is not resolvable. (claims-v2.md first said "at the surface"; once the pit has formed the
@@ -41,8 +43,8 @@ pub struct ColumnDepth {
     pub capped: bool,
 }
 
-/// d(r) on the ring columns of one spacing `spacing_m` [m] from the axis to `radius_m` [m], with
-/// the cap `cap_m` [m] (module doc). A length that is not finite and positive, or more than
+/// d(r) on the ring columns of one spacing `spacing_m` [m] from the axis whose centres lie within
+/// `radius_m` [m], with the cap `cap_m` [m] (module doc). A length that is not finite and positive, or more than
 /// [`MAX_BINS`] columns, gives no columns.
 pub fn column_depths(
     points: &[RockPoint],
@@ -57,12 +59,16 @@ pub fn column_depths(
         return Vec::new();
     }
     let dx = spacing_m;
-    let count = (radius_m / dx).ceil().max(1.0) as usize;
+    // The columns whose lattice centre (k + 1/2) dx lies within the radius: a partial column at
+    // the edge would hold no lattice points and read as failed through.
+    let count = (radius_m / dx - 0.5).ceil().max(0.0) as usize;
     let mut columns: Vec<Vec<(f64, bool)>> = vec![Vec::new(); count];
     for p in points {
         let in_column = p.r_m.is_finite() && p.depth_m.is_finite() && p.r_m >= 0.0;
-        if in_column && p.r_m < radius_m && p.depth_m >= -0.5 * dx && p.depth_m < cap_m {
-            columns[((p.r_m / dx) as usize).min(count - 1)].push((p.depth_m, p.failed));
+        if in_column && p.depth_m >= -0.5 * dx && p.depth_m < cap_m {
+            if let Some(column) = columns.get_mut((p.r_m / dx) as usize) {
+                column.push((p.depth_m, p.failed));
+            }
         }
     }
     columns
@@ -149,18 +155,21 @@ pub fn measure_columns(columns: &[ColumnDepth], spacing_m: f64, jet_radius_m: f6
             _ => Some(c),
         });
     let depth_max = deepest.map_or(0.0, |c| c.depth_m);
-    let axis_zone = |c: &&ColumnDepth| c.r_m < 0.5 * jet_radius_m;
-    let axis: Vec<f64> = columns
-        .iter()
-        .filter(axis_zone)
-        .map(|c| c.depth_m)
-        .collect();
+    let zone = 0.5 * jet_radius_m;
+    // A column's overlap with the axis zone [0, R_jet / 2) [m].
+    let overlap = |c: &ColumnDepth| {
+        let (inner, outer) = (c.r_m - 0.5 * spacing_m, c.r_m + 0.5 * spacing_m);
+        (outer.min(zone) - inner).max(0.0)
+    };
+    let (weighted, length) = columns.iter().fold((0.0, 0.0), |(w, l), c| {
+        (w + c.depth_m * overlap(c), l + overlap(c))
+    });
     let off_axis = columns
         .iter()
-        .filter(|c| !axis_zone(c))
+        .filter(|c| c.r_m + 0.5 * spacing_m > zone)
         .map(|c| c.depth_m)
         .fold(0.0, f64::max);
-    let axis_mean = axis.iter().sum::<f64>() / axis.len() as f64;
+    let axis_mean = weighted / length;
     let w_index = if depth_max == 0.0 {
         f64::NAN
     } else if axis_mean > 0.0 {
@@ -194,6 +203,11 @@ pub struct FractureReach {
     pub resolvable: bool,
 }
 
+/// Distance of `x` from the jet axis, the last axis (up) [m].
+pub fn lateral<const D: usize>(x: &SVector<f64, D>) -> f64 {
+    x.rows(0, D - 1).norm()
+}
+
 /// Integer cell of `x` on a grid of `cell_m` [m].
 fn cell_of<const D: usize>(x: &SVector<f64, D>, cell_m: f64) -> [i64; D] {
     std::array::from_fn(|a| (x[a] / cell_m).floor() as i64)
@@ -214,10 +228,9 @@ pub fn connected_fracture<const D: usize>(
     // The pit's depth at distance r from the axis (0 beyond the columns).
     let pit_floor = |r: f64| columns.get((r / dx) as usize).map_or(0.0, |c| c.depth_m);
     let depth = |x: &SVector<f64, D>| -x[D - 1];
-    let lateral = |x: &SVector<f64, D>| x.rows(0, D - 1).norm();
     let points: Vec<&SVector<f64, D>> = failed
         .iter()
-        .filter(|x| x.iter().all(|v| v.is_finite()) && depth(x) < cap_m)
+        .filter(|x| x.iter().all(|v| v.is_finite()) && (-0.5 * dx..cap_m).contains(&depth(x)))
         .collect();
     let link = 1.5 * dx;
     let mut grid: HashMap<[i64; D], Vec<usize>> = HashMap::new();
@@ -282,6 +295,10 @@ mod tests {
         ]
         .concat();
         let columns = column_depths(&points, DX, 5.0 * DX, 18.0 * DX);
+        // A radius short of column 4's centre leaves that column out, rather than reading it
+        // as failed through for want of points.
+        assert_eq!(column_depths(&points, DX, 4.4 * DX, 18.0 * DX).len(), 4);
+        assert_eq!(column_depths(&points, DX, 4.6 * DX, 18.0 * DX).len(), 5);
         let depths: Vec<f64> = columns.iter().map(|c| c.depth_m / DX).collect();
         for (got, want) in depths.iter().zip([0.0, 2.5, 2.5, 3.5, 18.0]) {
             assert!((got - want).abs() < 1e-9, "{depths:?}");
@@ -331,8 +348,9 @@ mod tests {
 
     #[test]
     fn the_w_index_compares_the_flanks_with_the_mean_of_a_fixed_axis_zone() {
-        // Jet radius 8 dx: the axis zone is the columns at r < 4 dx (four of them).
-        let depths = [2.0, 2.0, 2.0, 2.0, 3.0, 2.0, 0.0];
+        // Jet radius 8 dx: the axis zone is r < 4 dx, columns 0-3 (mean 2); the flanks' deepest
+        // is column 4 (3.5 dx).
+        let depths = [1.0, 3.0, 2.0, 2.0, 3.5, 2.0, 0.0];
         let columns: Vec<ColumnDepth> = depths
             .iter()
             .enumerate()
@@ -343,12 +361,19 @@ mod tests {
             })
             .collect();
         let pit = measure_columns(&columns, DX, 8.0 * DX);
-        assert!((pit.w_index - 1.5).abs() < 1e-12);
+        assert!((pit.w_index - 1.75).abs() < 1e-12, "{pit:?}");
         assert_eq!(pit.shape, PitShape::W);
         assert!(pit.resolvable && !pit.capped);
-        // The same depths at a jet radius of 2 dx: the axis zone is column 0 alone.
+        // A jet radius of 2 dx: the axis zone is column 0 alone (1 dx), the flanks' deepest 3.5.
         let narrow = measure_columns(&columns, DX, 2.0 * DX);
-        assert!((narrow.w_index - 1.5).abs() < 1e-12);
+        assert!((narrow.w_index - 3.5).abs() < 1e-12, "{narrow:?}");
+        // A jet radius of 3 dx: the zone [0, 1.5 dx) holds column 0 and half of column 1, so
+        // its mean is (1 + 3 / 2) / 1.5.
+        let between = measure_columns(&columns, DX, 3.0 * DX);
+        assert!(
+            (between.w_index - 3.5 / (2.5 / 1.5)).abs() < 1e-12,
+            "{between:?}"
+        );
         // A pit one spacing deep has no shape to tell.
         let shallow: Vec<ColumnDepth> = columns
             .iter()
@@ -368,13 +393,21 @@ mod tests {
         // spall zone at 10.5-12.5 dx that no failed path reaches.
         let mut failed: Vec<SVector<f64, 2>> = (0..6).map(|j| at(0.5, j as f64 + 0.5)).collect();
         failed.extend((10..13).map(|j| at(0.5, j as f64 + 0.5)));
+        // 1.6 dx below the crack's tip: beyond the 1.5 dx link.
+        failed.push(at(0.5, 7.1));
         let reach = connected_fracture(&failed, &[], DX, 4.0 * DX, 18.0 * DX);
         assert!((reach.length_m / DX - 6.0).abs() < 1e-9, "{reach:?}");
         assert!(reach.resolvable);
-        // A diagonal step of sqrt(2) dx still connects; a gap of 2 dx does not.
+        // A diagonal step of sqrt(2) dx connects, and through it the point at 7.1 dx (1.17 dx on).
         failed.push(at(1.5, 6.5));
         let reach = connected_fracture(&failed, &[], DX, 4.0 * DX, 18.0 * DX);
-        assert!((reach.length_m / DX - 7.0).abs() < 1e-9, "{reach:?}");
+        assert!((reach.length_m / DX - 7.6).abs() < 1e-9, "{reach:?}");
+        // A failed chunk thrown above the surface is not the impact region.
+        let thrown = [at(0.5, -2.0), at(0.5, -1.0)];
+        assert_eq!(
+            connected_fracture(&thrown, &[], DX, 4.0 * DX, 18.0 * DX).length_m,
+            0.0
+        );
         // Failed through to the cap: not resolvable.
         let through: Vec<SVector<f64, 2>> = (0..18).map(|j| at(0.5, j as f64 + 0.5)).collect();
         let reach = connected_fracture(&through, &[], DX, 4.0 * DX, 18.0 * DX);

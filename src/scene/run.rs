@@ -25,7 +25,7 @@
 
 use super::{JetInflow, ProbePoint, ResolvedScene, RockDomain, SceneError, ROCK};
 use crate::morphology::columns::{
-    column_depths, connected_fracture, measure_columns, ColumnPit, FractureReach,
+    column_depths, connected_fracture, lateral, measure_columns, ColumnPit, FractureReach,
 };
 use crate::morphology::{measure_pit, pit_profile, PitMeasures, RockPoint};
 use crate::sph::checkpoint::{fnv1a, CheckpointError};
@@ -61,7 +61,8 @@ pub struct Observation {
     pub connected_fracture: FractureReach,
     /// Volume of the failed rock in the domain outside the boundary zone, at its reference
     /// density [m^3, or m^2 per unit thickness in 2-D] (the zone's is the rest of
-    /// `failed_volume_m3`).
+    /// `failed_volume_m3`). Failed rock that has left the domain is not in it: the outflow does
+    /// not record what left failed (claims-v2.md counts it; not yet measured).
     pub failed_volume_outside_zone_m3: f64,
     /// Kinetic energy of all particles [J].
     pub kinetic_energy_j: f64,
@@ -247,8 +248,12 @@ impl<const D: usize> JetRun<D> {
 
     /// depth(r) of the pit [m] on bins of [`JetRun::pit_bin_m`] out to the boundary zone.
     pub fn pit_profile(&self) -> Vec<(f64, f64)> {
+        self.pit_profile_of(&self.rock_points())
+    }
+
+    fn pit_profile_of(&self, rock: &[RockPoint]) -> Vec<(f64, f64)> {
         pit_profile(
-            &self.rock_points(),
+            rock,
             self.spacing_m(),
             self.pit_bin_m(),
             self.inner_radius_m(),
@@ -270,10 +275,15 @@ impl<const D: usize> JetRun<D> {
             lateral(&p.position_m[i]) < self.inner_radius_m() && -p.position_m[i][D - 1] < deepest
         };
         let reference_volume = |i: usize| p.mass_kg[i] / self.domain.rock_density_kg_m3;
-        let columns = column_depths(&self.rock_points(), dx, self.inner_radius_m(), deepest);
-        let failed_outside_zone: Vec<SVector<f64, D>> = failed
+        let rock_points = self.rock_points();
+        let columns = column_depths(&rock_points, dx, self.inner_radius_m(), deepest);
+        let failed_outside_zone: Vec<usize> = failed
             .iter()
-            .filter(|&&i| outside_zone(i))
+            .copied()
+            .filter(|&i| outside_zone(i))
+            .collect();
+        let failed_positions: Vec<SVector<f64, D>> = failed_outside_zone
+            .iter()
             .map(|&i| p.position_m[i])
             .collect();
         Observation {
@@ -288,18 +298,17 @@ impl<const D: usize> JetRun<D> {
                 .map(|depth| depth + 0.5 * dx)
                 .fold(0.0, f64::max),
             debris_count: self.rock_particles - rock.len(),
-            pit: measure_pit(&self.pit_profile(), self.pit_bin_m()),
+            pit: measure_pit(&self.pit_profile_of(&rock_points), self.pit_bin_m()),
             pit_columns: measure_columns(&columns, dx, self.jet_radius_m),
             connected_fracture: connected_fracture(
-                &failed_outside_zone,
+                &failed_positions,
                 &columns,
                 dx,
                 self.jet_radius_m,
                 deepest,
             ),
-            failed_volume_outside_zone_m3: failed
+            failed_volume_outside_zone_m3: failed_outside_zone
                 .iter()
-                .filter(|&&i| outside_zone(i))
                 .map(|&i| reference_volume(i))
                 .sum(),
             kinetic_energy_j: p.kinetic_energy_j(),
@@ -311,9 +320,4 @@ impl<const D: usize> JetRun<D> {
             probe_stress_pa: super::probe_stresses_pa(&self.sim, &self.probes),
         }
     }
-}
-
-/// Distance from the jet axis (the last axis points up).
-fn lateral<const D: usize>(x: &SVector<f64, D>) -> f64 {
-    x.rows(0, D - 1).norm()
 }

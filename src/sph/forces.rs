@@ -14,8 +14,8 @@
 //! the axisymmetric geometry (`super::geometry`) the force and energy of two rings of one fluid
 //! keep that form on the areal density (F0, F2), and every other pair takes the volume form
 //! with its one-sided stress power (A0, A3); the viscosity and the artificial stress keep the
-//! pair-symmetric form. The continuity there depends on the particle: a fluid's is (F1) and a
-//! solid's (A2), over all neighbours.
+//! pair-symmetric form. The continuity there depends on the particle: a fluid's is (F1), over
+//! all neighbours, and a solid's (A2), over those of its own material.
 //! Pi_ij is Monaghan's viscosity (alpha, beta) with alpha_ij the mean of the two particles'
 //! alphas (the fixed `viscosity_alpha`, or the switch's, `super::viscosity_switch`) and beta
 //! scaled with it; W_ij uses h_ij = (h_i + h_j)/2.
@@ -419,8 +419,8 @@ fn add_side<const D: usize>(
     let same_body = pair.same_material && !pair.crack_face;
     // The continuity sum_j m_j v_ij . grad W; in r-z (F1) and (A2): a neighbour of the same
     // material by m_j / (2 pi r_i) for a fluid i, m_j / (2 pi |r_j|) for a solid i, one of
-    // another material (or across a crack face) by rho_i A_j (the hoop rate is added per
-    // particle). A crack face counts while it closes or while i is still compressed (so a
+    // another material by rho_i A_j for a fluid i and not at all for a solid i, one across a
+    // crack face by rho_i A_j (the hoop rate is added per particle). A crack face counts while it closes or while i is still compressed (so a
     // face that opens lets i relax to zero pressure, never into tension): without the
     // second condition an opening face kept its compression and pushed on, pumping energy
     // into debris (`jet-temperature-sweep`: energy error 2.7 %, a splash past CO2's range).
@@ -429,6 +429,9 @@ fn add_side<const D: usize>(
         0.0
     } else if !axisymmetric {
         mj
+    } else if p_i.solid && !pair.same_material {
+        // A solid's density follows its own body's motion alone (A2), as its strain rate does.
+        0.0
     } else if !same_body {
         settings.geometry.volume_density(&xi, rho_i) * area_j
     } else if p_i.solid {

@@ -17,7 +17,10 @@
 //!   (1/eta) div(2 pi r sigma) = (1/rho) div_rz(sigma) + sigma e_r / (rho r);
 //! - (F1) d rho_i/dt = sum_j m_j / (2 pi r_i) v_ij . grad_i W_ij - rho_i v_r,i / r_i over the
 //!   neighbours of its own fluid, the rate of the areal summation over 2 pi r_i, and the hoop
-//!   rate; a neighbour of another material counts as in (A2) below;
+//!   rate; a neighbour of another material counts by its area, mu_j = rho_i A_j (the multiphase
+//!   continuity of Colagrossi & Landrini), the weight the pressure work of (A3) is conjugate to:
+//!   weighed by its mass, the rock's motion drove the water's density at the contact on the
+//!   axis beyond its EOS (`impinging-jet`, elastic block);
 //! - (F2) de_i/dt = -1/2 sum_j m_j v_ij . (T_i / eta_i + T_j / eta_j) grad_i W_ij, pair-symmetric.
 //!
 //! Every other pair (a solid with its own material, and any two materials): the volume form
@@ -32,10 +35,16 @@
 //!   mu_j = m_j / (2 pi |r_j|) = rho_j A_j the ring's mass per radian and radius for a neighbour
 //!   of the same material: the rate of the planar summation sum_j mu_j W_ij (rho is even across
 //!   the axis, so this sum has no kink there), and the hoop rate. A neighbour of another
-//!   material counts by its area, mu_j = rho_i A_j (the multiphase continuity of Colagrossi &
-//!   Landrini), the weight the pressure work of (A3) is conjugate to: weighed by its mass, the
-//!   rock's motion drove the water's density at the contact on the axis beyond its EOS
-//!   (`impinging-jet`, elastic block);
+//!   material does not count: a solid's density follows its own body's motion, as its strain
+//!   rate does. Counted by its area (the fluid's form, F1), a fluid spreading over the rock
+//!   compressed the rock's top row: the planar sum over the fluid reads the fluid's
+//!   dv_r/dr + dv_z/dz = -v_r / r, whose hoop part the solid's own hoop rate (its own v_r,
+//!   about 0) does not cancel. Measured in `impinging-jet` (elastic block, R / dx = 8): the top
+//!   row's pressure stood at 1.0-2.6 times the stagnation pressure and its traction integral at
+//!   2.1-2.2 times the jet's momentum flux; without the fluid in its continuity, 1.01 (CO2) and
+//!   1.06 (water) times. The solid keeps its share of the contact's pressure work (A3), so energy
+//!   stays exact; the solids' pressure is a function of density alone (elastic, HJC), so their
+//!   e does not feed back;
 //! - (A3) de_i/dt = -sum_j A_j v_ij . (T~_i grad_i W_ij), the stress power (sigma_i / rho_i) : D_i
 //!   of the strain rate the force is conjugate to, one-sided (the viscosity and the artificial
 //!   stress add their pair-symmetric shares, as in (F2)).

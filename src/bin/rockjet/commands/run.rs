@@ -1,7 +1,7 @@
 //! `rockjet scene check SCENE` and `rockjet run SCENE`: jet-on-rock scenes from TOML files.
 //!
 //! `run` writes into `--out`: `time_series.csv` (time, failed count and volume, pit depth and
-//! width, the energy budget), `probes.csv` (effective stress at the scene's probes),
+//! width, the bin-free pit measures and fractured length, the energy budget), `probes.csv` (effective stress at the scene's probes),
 //! `snapshot_NNNN.vtu` at each output interval with `run.pvd` listing them, `damage.png` (and
 //! with `--animate` `damage.gif`, a frame per output) and `summary.txt`. Progress (simulated time, steps per second, time left) goes to stderr: a bar
 //! on a terminal, a line at each 5 % elsewhere (`crate::io::progress`).
@@ -477,10 +477,13 @@ mod tests {
         assert_eq!((back.next_s, back.checkpoint_s), (2e-6, 1e-6));
         let again: Vec<u64> = back.to_words();
         assert_eq!(again, words);
-        // The layout before the bin-free columns: no layout word, 12 words a row.
+        // The layout before the bin-free columns: no layout word, 12 words a row. With one probe
+        // and four rows its length (2 + 4 x 13 = 54) also splits as 3 + 3 x 17 in the new one:
+        // only the layout word tells them apart.
         let mut older = vec![2e-6f64.to_bits(), 1e-6f64.to_bits()];
-        older.extend(std::iter::repeat_n(0u64, 2 * (12 + 2)));
-        assert!(OutputState::from_words(&older, 2).is_none());
+        older.extend(std::iter::repeat_n(1e-6f64.to_bits(), 4 * (12 + 1)));
+        assert_eq!((older.len() - 3) % (ROW_WORDS + 1), 0);
+        assert!(OutputState::from_words(&older, 1).is_none());
         // Nor may the probes' count disagree with the rows.
         assert!(OutputState::from_words(&words, 3).is_none());
     }

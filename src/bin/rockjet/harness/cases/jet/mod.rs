@@ -181,8 +181,8 @@ fn at_temperature(fluid: FluidKind, temperature_k: u32, mode: Mode) -> Vec<Varia
     out
 }
 
-/// Variants (fluid, temperature, EOS) whose finished runs do not cover every spacing of the
-/// study: each must have finished at every one, and the study must have at least two.
+/// Variants (fluid, temperature, EOS) among `records` whose finished runs do not cover every
+/// spacing of the study (two, `spacings_mm`).
 fn variants_unstudied(records: &[Arc<Record>], mode: Mode) -> usize {
     let listed = spacings_mm(mode);
     let mut groups: Vec<(Variant, Vec<f64>)> = Vec::new();
@@ -200,7 +200,7 @@ fn variants_unstudied(records: &[Arc<Record>], mode: Mode) -> usize {
     }
     groups
         .iter()
-        .filter(|(_, done)| listed.len() < 2 || listed.iter().any(|s| !done.contains(s)))
+        .filter(|(_, done)| listed.iter().any(|s| !done.contains(s)))
         .count()
 }
 
@@ -246,7 +246,8 @@ struct RunRow {
     w_index: f64,
     shape: String,
     /// The bin-free measures of claims-v2.md (`rockjet::morphology::columns`), reported beside
-    /// the v1 ones that decide today's verdicts.
+    /// the v1 ones that decide today's verdicts (the fractured volume without the failed rock
+    /// that left the domain, which is not recorded yet).
     columns_pit_depth_m: f64,
     columns_pit_depth_capped: bool,
     columns_width_surface_m: f64,

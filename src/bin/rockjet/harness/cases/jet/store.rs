@@ -16,6 +16,16 @@ fn energy_error(start: &Observation, now: &Observation) -> f64 {
     (now.energy_budget_j - start.energy_budget_j).abs() / scale
 }
 
+/// The larger of two errors, NaN if either is (f64::max would drop a NaN; a NaN budget must
+/// fail the gate).
+fn worst(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
+
 fn run_variant(variant: Variant) -> Record {
     let started = Instant::now();
     let mut record = Record {
@@ -43,11 +53,7 @@ fn run_variant(variant: Variant) -> Record {
             let t = (k as f64 * SAMPLE_US * 1e-6).min(end_s);
             run.advance_to(t, |_| {}).map_err(|e| e.to_string())?;
             let now = run.observe();
-            let drift = energy_error(&start, &now);
-            // f64::max would drop a NaN; a NaN budget must stay visible.
-            if drift.is_nan() || drift > record.energy_error {
-                record.energy_error = drift;
-            }
+            record.energy_error = worst(record.energy_error, energy_error(&start, &now));
             record.series.push(now);
             record.frames.push(run.damage_slice());
             if t >= end_s {
@@ -99,5 +105,17 @@ impl RunStore {
         Self {
             done: Mutex::new(done),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::worst;
+
+    #[test]
+    fn the_worst_error_keeps_a_nan() {
+        assert_eq!(worst(0.1, 0.2), 0.2);
+        assert!(worst(0.1, f64::NAN).is_nan());
+        assert!(worst(f64::NAN, 0.2).is_nan());
     }
 }

@@ -15,7 +15,8 @@
 //! - the same without bins, by the rules of `verification/claims-v2.md`
 //!   ([`crate::morphology::columns`]): the pit of ring columns one spacing wide with widths
 //!   interpolated between them and an axis zone r < R_jet / 2, the fractured length connected to
-//!   the impact region, and the failed volume outside the boundary zone;
+//!   the impact region, and the failed volume outside the boundary zone with that of the rock
+//!   that left the domain failed;
 //! - the energy budget and the effective stress at the probes.
 //!
 //! The boundary zone is the two spacings next to the block's side and bottom faces: the
@@ -61,9 +62,12 @@ pub struct Observation {
     pub connected_fracture: FractureReach,
     /// Volume of the failed rock in the domain outside the boundary zone, at its reference
     /// density [m^3, or m^2 per unit thickness in 2-D] (the zone's is the rest of
-    /// `failed_volume_m3`). Failed rock that has left the domain is not in it: the outflow does
-    /// not record what left failed (claims-v2.md counts it; not yet measured).
+    /// `failed_volume_m3`). Failed rock that has left the domain is `failed_debris_volume_m3`.
     pub failed_volume_outside_zone_m3: f64,
+    /// Volume of the rock that left the domain failed, at its reference density [m^3, or m^2
+    /// per unit thickness in 2-D]: with `failed_volume_outside_zone_m3`, claims-v2.md's
+    /// fractured volume.
+    pub failed_debris_volume_m3: f64,
     /// Kinetic energy of all particles [J].
     pub kinetic_energy_j: f64,
     /// Internal energy sum m e of all particles [J].
@@ -100,8 +104,8 @@ pub enum RestoreError {
 }
 
 /// Words of the run's own bookkeeping at the head of a checkpoint's extra words: the scene's
-/// fingerprint and the inflow's row count.
-const BOOKKEEPING_WORDS: usize = 2;
+/// fingerprint, the inflow's row count and the failed rock gone as debris.
+const BOOKKEEPING_WORDS: usize = 3;
 
 /// A scene's simulation with its inflow.
 pub struct JetRun<const D: usize> {
@@ -120,6 +124,9 @@ pub struct JetRun<const D: usize> {
     /// FNV-1a hash of the fresh build's checkpoint: a checkpoint carries it so that it
     /// continues only the scene it was written for.
     fingerprint: u64,
+    /// Reference volume m / rho0 of the rock particles that left the domain failed [m^3, or m^2
+    /// per unit thickness in 2-D].
+    failed_debris_volume_m3: f64,
 }
 
 impl<const D: usize> JetRun<D> {
@@ -143,13 +150,18 @@ impl<const D: usize> JetRun<D> {
             rock_particles,
             initial_mass_kg,
             fingerprint,
+            failed_debris_volume_m3: 0.0,
         })
     }
 
     /// The simulation bit for bit with the run's own bookkeeping (the scene's fingerprint and
     /// the inflow's rows), followed by the caller's `extra` words.
     pub fn save_checkpoint(&self, extra: &[u64]) -> Vec<u8> {
-        let mut words = vec![self.fingerprint, self.inflow.rows_added as u64];
+        let mut words = vec![
+            self.fingerprint,
+            self.inflow.rows_added as u64,
+            self.failed_debris_volume_m3.to_bits(),
+        ];
         words.extend_from_slice(extra);
         self.sim.save_checkpoint(&words)
     }
@@ -165,6 +177,9 @@ impl<const D: usize> JetRun<D> {
             return Err(RestoreError::OtherScene);
         }
         self.inflow.rows_added = usize::try_from(head[1]).map_err(|_| RestoreError::Bookkeeping)?;
+        self.failed_debris_volume_m3 = Some(f64::from_bits(head[2]))
+            .filter(|v| v.is_finite() && *v >= 0.0)
+            .ok_or(RestoreError::Bookkeeping)?;
         Ok(extra.to_vec())
     }
 
@@ -185,6 +200,12 @@ impl<const D: usize> JetRun<D> {
                 self.sim.add_particles(&rows)?;
             }
             let domain = &self.domain;
+            let p = &self.sim.particles;
+            self.failed_debris_volume_m3 += (0..p.len())
+                .filter(|&i| p.material[i] == ROCK && domain.outside(&p.position_m[i]))
+                .filter(|&i| self.sim.damage(i) >= 1.0)
+                .map(|i| p.mass_kg[i] / domain.rock_density_kg_m3)
+                .sum::<f64>();
             self.sim.remove_particles(|x, _| domain.outside(x));
             on_step(&self.sim);
         }
@@ -311,6 +332,7 @@ impl<const D: usize> JetRun<D> {
                 .iter()
                 .map(|&i| reference_volume(i))
                 .sum(),
+            failed_debris_volume_m3: self.failed_debris_volume_m3,
             kinetic_energy_j: p.kinetic_energy_j(),
             internal_energy_j: p.internal_energy_j(),
             boundary_work_j: self.sim.boundary_work_j(),
@@ -319,5 +341,35 @@ impl<const D: usize> JetRun<D> {
             inflow_kinetic_energy_j: self.sim.inflow_kinetic_energy_j(),
             probe_stress_pa: super::probe_stresses_pa(&self.sim, &self.probes),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+
+    const QUICK: &str = include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/co2-2d-quick.toml"
+    ));
+
+    #[test]
+    fn a_checkpoint_carries_the_failed_debris_and_refuses_a_corrupt_one() {
+        let scene = Scene::from_toml(QUICK).unwrap().resolve().unwrap();
+        let mut original = JetRun::<2>::new(&scene).unwrap();
+        original.failed_debris_volume_m3 = 1.25e-6;
+        let saved = original.save_checkpoint(&[7]);
+        let mut restored = JetRun::<2>::new(&scene).unwrap();
+        assert_eq!(restored.restore_checkpoint(&saved).unwrap(), vec![7]);
+        assert_eq!(restored.observe().failed_debris_volume_m3, 1.25e-6);
+        assert_eq!(restored.save_checkpoint(&[7]), saved);
+        // A negative volume is not a volume.
+        original.failed_debris_volume_m3 = -1.0;
+        let corrupt = original.save_checkpoint(&[7]);
+        assert_eq!(
+            JetRun::<2>::new(&scene).unwrap().restore_checkpoint(&corrupt),
+            Err(RestoreError::Bookkeeping)
+        );
     }
 }

@@ -246,8 +246,8 @@ struct RunRow {
     w_index: f64,
     shape: String,
     /// The bin-free measures of claims-v2.md (`rockjet::morphology::columns`), reported beside
-    /// the v1 ones that decide today's verdicts (the fractured volume without the failed rock
-    /// that left the domain, which is not recorded yet).
+    /// the v1 ones that decide today's verdicts (the fractured volume is the failed rock outside
+    /// the boundary zone plus the failed debris).
     columns_pit_depth_m: f64,
     columns_pit_depth_capped: bool,
     columns_width_surface_m: f64,
@@ -258,6 +258,7 @@ struct RunRow {
     connected_fractured_length_m: f64,
     connected_fractured_length_resolvable: bool,
     failed_volume_outside_zone_m2: f64,
+    failed_debris_volume_m2: f64,
     energy_error: f64,
     mass_error: f64,
     stopped: String,
@@ -303,6 +304,7 @@ fn run_rows(records: &[Arc<Record>]) -> Vec<RunRow> {
                 connected_fractured_length_resolvable: last
                     .is_some_and(|o| o.connected_fracture.resolvable),
                 failed_volume_outside_zone_m2: pick(|o| o.failed_volume_outside_zone_m3),
+                failed_debris_volume_m2: pick(|o| o.failed_debris_volume_m3),
                 energy_error: r.energy_error,
                 mass_error: r.mass_error,
                 stopped: r.error.clone().unwrap_or_default(),
@@ -401,6 +403,7 @@ mod synthetic {
                     pit_columns: measure_columns(&[], 1e-3, 4e-3),
                     connected_fracture: connected_fracture::<2>(&[], &[], 1e-3, 4e-3, 1.0),
                     failed_volume_outside_zone_m3: shows.volume_m2,
+                    failed_debris_volume_m3: 0.0,
                     kinetic_energy_j: 0.0,
                     internal_energy_j: 0.0,
                     boundary_work_j: 0.0,

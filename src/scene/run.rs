@@ -368,7 +368,9 @@ mod tests {
         original.failed_debris_volume_m3 = -1.0;
         let corrupt = original.save_checkpoint(&[7]);
         assert_eq!(
-            JetRun::<2>::new(&scene).unwrap().restore_checkpoint(&corrupt),
+            JetRun::<2>::new(&scene)
+                .unwrap()
+                .restore_checkpoint(&corrupt),
             Err(RestoreError::Bookkeeping)
         );
     }

@@ -227,6 +227,7 @@ impl Case for SeedClaims {
             message: e.to_string(),
         })?;
         write_atomic(&ctx.dir.join("claims.csv"), &bytes)?;
+        super::figures::write_figures(&self.0, ctx.mode, ctx.dir)?;
         // The report's top level holds it too (reports/claims.csv).
         if let Some(parent) = ctx.dir.parent() {
             write_atomic(&parent.join("claims.csv"), &bytes)?;
@@ -322,6 +323,40 @@ mod tests {
         // The interpolated depth at 240 us is written into the measured column.
         assert!(rows[6].measured.contains("1.50 cm"), "{}", rows[6].measured);
         assert_eq!(claims_missing(CLAIMS_MD, &rows), 0);
+    }
+
+    #[test]
+    fn the_claim_figures_plot_the_quantities_the_verdicts_test() {
+        let figures = super::super::figures::figures(&synthetic_store(), Mode::Quick);
+        let values = |file: &str| -> Vec<f64> {
+            let figure = figures.iter().find(|f| f.file == file).expect(file);
+            figure.values.iter().map(|v| v.2).collect()
+        };
+        let all = |file: &str, want: f64| {
+            let got = values(file);
+            assert_eq!(got.len(), 6, "{file}");
+            assert!(
+                got.iter().all(|v| (v - want).abs() < 1e-9),
+                "{file}: {got:?}"
+            );
+        };
+        all("claim_w_shaped_co2_pit", 1.3);
+        all("claim_v_shaped_water_pit", 1.3);
+        all("claim_volume_maximum_at_340k", 340.0);
+        all("claim_length_maximum_at_340k", 340.0);
+        // The interpolated 240 us values: 1.5 cm deep, 0.3 cm wide.
+        all("claim_depth_at_240us", 1.5);
+        all("claim_width_at_240us", 0.3);
+        // CO2 10 mm^2 over water's 8, and 12 in the last pair.
+        let ratios = values("claim_co2_volume_above_water");
+        assert!((ratios[0] - 1.25).abs() < 1e-12 && (ratios[5] - 10.0 / 12.0).abs() < 1e-12);
+        // The fit's breaks at the samples next to 200 and 400 us (5 us off the round numbers).
+        let breaks = values("claim_three_stages");
+        assert_eq!(breaks.len(), 12);
+        for pair in breaks.chunks(2) {
+            let near = |t: f64, at: f64| (t - at).abs() <= 5.0 + 1e-9;
+            assert!(near(pair[0], 200.0) && near(pair[1], 400.0), "{pair:?}");
+        }
     }
 
     #[test]

@@ -13,6 +13,7 @@
 //! the seed's claims goes to CSV and PNG, and to the verdicts of `claims.csv`.
 
 mod claims;
+mod figures;
 mod stages;
 mod store;
 mod sweep;

@@ -15,6 +15,7 @@
 
 pub mod boundary;
 pub mod checkpoint;
+mod coalescing;
 pub mod forces;
 pub mod geometry;
 mod ghosts;

@@ -192,11 +192,24 @@ impl<const D: usize> Simulation<D> {
         self.eq_strain_rate.resize(n, 0.0);
         self.viscosity_alpha
             .resize(n, self.settings.viscosity_alpha);
+        self.refresh_after_change()
+    }
+
+    /// The members, the materials' state and the rates after particles were added, merged or
+    /// moved outside a step.
+    pub(super) fn refresh_after_change(&mut self) -> Result<(), SphError> {
         self.update_members();
         self.sum_densities_if_summed();
         self.update_materials(false)?;
         self.evaluate_rates();
         Ok(())
+    }
+
+    /// Whether particle i is held by the inflow buffer.
+    pub(super) fn in_inflow_buffer(&self, i: usize) -> bool {
+        let p = &self.particles;
+        self.buffer
+            .is_some_and(|b| b.holds(&p.position_m[i], p.material[i]))
     }
 
     /// Removes the particles for which `remove(position, material)` holds (an outflow); their
@@ -229,10 +242,16 @@ impl<const D: usize> Simulation<D> {
             self.outflow_mass_kg += p.mass_kg[i];
             on_removed(self, i);
         }
+        self.retain_particles(&keep);
+        removed
+    }
+
+    /// Keeps the particles i with keep[i], with their material history and per-particle state.
+    pub(super) fn retain_particles(&mut self, keep: &[bool]) {
         for (id, m) in self.materials.iter_mut().enumerate() {
-            m.retain(self.members.of(id as u16), &keep);
+            m.retain(self.members.of(id as u16), keep);
         }
-        self.particles.retain(&keep);
+        self.particles.retain(keep);
         self.update_members();
         let mut k = keep.iter();
         self.rates.retain(|_| *k.next().unwrap_or(&true));
@@ -242,7 +261,6 @@ impl<const D: usize> Simulation<D> {
         self.eq_strain_rate.retain(|_| *k.next().unwrap_or(&true));
         let mut k = keep.iter();
         self.viscosity_alpha.retain(|_| *k.next().unwrap_or(&true));
-        removed
     }
 
     /// Simulation time [s].

@@ -1,8 +1,9 @@
 //! Case `impinging-jet`: the seed's round jet (radius 4 mm, the nozzle's exit state at 60 MPa,
 //! 330 K) in r-z onto a rigid wall, fed through an inlet two diameters above it, to a steady
 //! state; fitted-Grüneisen CO2 and LS-DYNA water, each with the fixed viscosity (alpha = 1,
-//! beta = 2) beside the switch and the switch with density diffusion, at three resolutions; and
-//! one run of each fluid onto the elastic block of `water-column`.
+//! beta = 2) beside the switch, the switch with density diffusion and the switch with the thin
+//! rings coalesced (`rockjet::sph::coalescing`, ungated), at three resolutions or more; and one
+//! run of each fluid onto the elastic block of `water-column`.
 //!
 //! Exact references (all for the case's own EOS):
 //! - wall force: the steady control-volume balance of a jet turned parallel to the wall gives
@@ -66,6 +67,12 @@ const DELTA: f64 = 0.1;
 const BLOCK_DEPTH_M: f64 = 12e-3;
 /// Spacings the block reaches beyond the outflow radius.
 const BLOCK_MARGIN_SPACINGS: f64 = 4.0;
+/// The coalescing's area floor, in squares of the spacing (`rockjet::sph::coalescing`): rings
+/// thinner than 0.3 dx^2 (h below 0.71 dx) merge in pairs. Chosen after trying 0.3 and 0.45 at
+/// R / dx = 16 (water: errors within a per cent of each other, 3.6x and 4.7x faster).
+const COALESCING_AREA_SPACINGS2: f64 = 0.3;
+/// Steps between two coalescing passes (each pass evaluates the rates again when it merges).
+const COALESCING_INTERVAL_STEPS: u64 = 10;
 /// The band next to the axis the stagnation fit leaves out, in smoothing lengths of the
 /// lattice (2h: a kernel's reach).
 const AXIS_BAND_SMOOTHING_LENGTHS: f64 = 2.0;
@@ -83,16 +90,23 @@ enum Numerics {
     Fixed,
     Switch,
     SwitchDiffusion,
+    SwitchCoalescing,
 }
 
 impl Numerics {
-    const ALL: [Numerics; 3] = [Numerics::Fixed, Numerics::Switch, Numerics::SwitchDiffusion];
+    const ALL: [Numerics; 4] = [
+        Numerics::Fixed,
+        Numerics::Switch,
+        Numerics::SwitchDiffusion,
+        Numerics::SwitchCoalescing,
+    ];
 
     fn name(self) -> &'static str {
         match self {
             Numerics::Fixed => "fixed alpha = 1",
             Numerics::Switch => "switch",
             Numerics::SwitchDiffusion => "switch + delta-SPH",
+            Numerics::SwitchCoalescing => "switch + coalescing",
         }
     }
 
@@ -103,7 +117,7 @@ impl Numerics {
         };
         match self {
             Numerics::Fixed => fixed,
-            Numerics::Switch => SphSettings {
+            Numerics::Switch | Numerics::SwitchCoalescing => SphSettings {
                 viscosity: ViscosityForm::Switch,
                 ..fixed
             },
@@ -483,6 +497,12 @@ fn run(
             failure = e.to_string();
             break;
         }
+        if numerics == Numerics::SwitchCoalescing && sim.steps() % COALESCING_INTERVAL_STEPS == 0 {
+            if let Err(e) = sim.coalesce_thin_rings(COALESCING_AREA_SPACINGS2 * dx * dx) {
+                failure = e.to_string();
+                break;
+            }
+        }
         let (t_before, t) = (t, sim.time_s());
         let mut outflow_kg_m_s = 0.0;
         sim.remove_particles_reporting(
@@ -622,9 +642,9 @@ impl Case for ImpingingJet {
     fn run(&self, ctx: &CaseContext) -> Result<Vec<Metric>, HarnessError> {
         let cells = |numerics: Numerics| -> &[usize] {
             match (ctx.mode, numerics) {
-                (Mode::Full, Numerics::Switch) => &CELLS_FULL,
+                (Mode::Full, Numerics::Switch | Numerics::SwitchCoalescing) => &CELLS_FULL,
                 (Mode::Full, _) => &CELLS_FULL_COMPARED,
-                (_, Numerics::Switch) => &CELLS_QUICK,
+                (_, Numerics::Switch | Numerics::SwitchCoalescing) => &CELLS_QUICK,
                 _ => &CELLS_QUICK_COMPARED,
             }
         };
@@ -635,7 +655,7 @@ impl Case for ImpingingJet {
         let (mut rows, mut profiles, mut histories) = (Vec::new(), Vec::new(), Vec::new());
         let mut metrics = Vec::new();
         let mut energy: f64 = 0.0;
-        // The finest resolution all three choices run at: the plots compare them there.
+        // The finest resolution every choice runs at: the plots compare them there.
         let cells_compared = *cells(Numerics::Fixed).last().expect("resolutions");
         for jet in &jets {
             let exact = exact(jet)?;

@@ -1,0 +1,182 @@
+//! Coalescing of thin fluid rings in the axisymmetric geometry, after the particle coalescing
+//! of Vacondio, Rogers, Stansby, Mignosa & Feldman (2013, Comput. Methods Appl. Mech. Eng.
+//! 256:132) and Feldman & Bonet (2007, Int. J. Numer. Meth. Eng. 72:295).
+//!
+//! A ring keeps its mass as it moves, so its area in the r-z plane, A = m / (2 pi r rho), falls as
+//! 1 / r when it flows outward: a jet turned along a wall becomes a layer of rings far thinner than
+//! the spacing they started at, with h = smoothing_factor sqrt(A) falling with them (measured in
+//! `impinging-jet`: 4-6 rings per dx^2 and h near 0.6 dx in the wall layer, against one and 1.3 dx
+//! in the jet), beside rings of full size: a resolution that varies within a kernel, a noisier
+//! flow and a time step that falls with the thinnest ring.
+//!
+//! [`Simulation::coalesce_thin_rings`] merges two neighbouring rings of one fluid whose areas are
+//! both below a floor into one ring at their centre of mass, with their summed mass, momentum and
+//! total energy (the kinetic energy the merged velocity does not carry becomes internal energy)
+//! and their summed area (its density m / (2 pi r A) from it): mass, axial momentum and energy
+//! are exact. The pairs are taken greedily in particle order, each ring's partner the nearest
+//! thin ring of its fluid within twice the floor's width, so the result does not depend on the
+//! number of threads.
+
+use super::geometry::Geometry;
+use super::neighbours::CellGrid;
+use super::solver::Simulation;
+use super::SphError;
+use std::f64::consts::TAU;
+
+/// A partner is sought within this many widths sqrt(floor) of the ring.
+const PARTNER_REACH_WIDTHS: f64 = 2.0;
+
+impl<const D: usize> Simulation<D> {
+    /// Merges pairs of neighbouring fluid rings whose areas in the r-z plane are both below
+    /// `min_area_m2` (module doc); returns how many rings were merged away. Nothing happens in
+    /// the planar geometry, or with a floor that is not positive and finite.
+    pub fn coalesce_thin_rings(&mut self, min_area_m2: f64) -> Result<usize, SphError> {
+        if self.settings().geometry != Geometry::Axisymmetric
+            || !(min_area_m2.is_finite() && min_area_m2 > 0.0)
+        {
+            return Ok(0);
+        }
+        let p = &self.particles;
+        let area = |i: usize| p.mass_kg[i] / (TAU * p.position_m[i][0] * p.density_kg_m3[i]);
+        let thin: Vec<usize> = (0..p.len())
+            .filter(|&i| {
+                self.materials[p.material[i] as usize].shear_modulus_pa() == 0.0
+                    && !self.in_inflow_buffer(i)
+                    && area(i) < min_area_m2
+            })
+            .collect();
+        if thin.len() < 2 {
+            return Ok(0);
+        }
+        let reach = PARTNER_REACH_WIDTHS * min_area_m2.sqrt();
+        let positions: Vec<_> = thin.iter().map(|&i| p.position_m[i]).collect();
+        let grid = CellGrid::build(&positions, reach);
+        let mut taken = vec![false; thin.len()];
+        let mut pairs = Vec::new();
+        for a in 0..thin.len() {
+            if taken[a] {
+                continue;
+            }
+            let i = thin[a];
+            let mut best: Option<(f64, usize)> = None;
+            grid.for_each_candidate(&positions[a], |b| {
+                let j = thin[b];
+                if b == a || taken[b] || p.material[j] != p.material[i] {
+                    return;
+                }
+                let d2 = (positions[b] - positions[a]).norm_squared();
+                // Ties go to the lower index: the candidates' order is fixed, this makes it moot.
+                if d2 < reach * reach && best.is_none_or(|(e, k)| d2 < e || (d2 == e && b < k)) {
+                    best = Some((d2, b));
+                }
+            });
+            if let Some((_, b)) = best {
+                taken[a] = true;
+                taken[b] = true;
+                pairs.push((i, thin[b]));
+            }
+        }
+        if pairs.is_empty() {
+            return Ok(0);
+        }
+        let mut keep = vec![true; self.particles.len()];
+        for &(i, j) in &pairs {
+            self.merge_rings(i, j);
+            keep[j] = false;
+        }
+        self.retain_particles(&keep);
+        self.refresh_after_change()?;
+        Ok(pairs.len())
+    }
+
+    /// Ring i becomes the union of rings i and j (j is removed by the caller).
+    fn merge_rings(&mut self, i: usize, j: usize) {
+        let p = &mut self.particles;
+        let (mi, mj) = (p.mass_kg[i], p.mass_kg[j]);
+        let m = mi + mj;
+        let area = |k: usize| p.mass_kg[k] / (TAU * p.position_m[k][0] * p.density_kg_m3[k]);
+        let merged_area = area(i) + area(j);
+        let total_energy =
+            |k: usize| p.mass_kg[k] * (p.energy_j_kg[k] + 0.5 * p.velocity_m_s[k].norm_squared());
+        let energy = total_energy(i) + total_energy(j);
+        let x = (p.position_m[i] * mi + p.position_m[j] * mj) / m;
+        let v = (p.velocity_m_s[i] * mi + p.velocity_m_s[j] * mj) / m;
+        p.position_m[i] = x;
+        p.velocity_m_s[i] = v;
+        p.mass_kg[i] = m;
+        p.density_kg_m3[i] = m / (TAU * x[0] * merged_area);
+        p.energy_j_kg[i] = energy / m - 0.5 * v.norm_squared();
+        self.viscosity_alpha[i] = self.viscosity_alpha[i].max(self.viscosity_alpha[j]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eos::ideal_gas::IdealGas;
+    use crate::sph::model::{FluidModel, MaterialModel};
+    use crate::sph::particles::Particles;
+    use crate::sph::settings::SphSettings;
+    use nalgebra::SVector;
+
+    fn rings(thin_area_m2: f64) -> Simulation<2> {
+        let mut p = Particles::<2>::default();
+        let rho = 1000.0;
+        for k in 0..6 {
+            for l in 0..4 {
+                let x = SVector::from([1e-3 * (10.0 + k as f64 * 0.3), 1e-3 * (l as f64 * 0.3)]);
+                let v = SVector::from([30.0 + k as f64, -5.0 * l as f64]);
+                let mass = TAU * x[0] * rho * thin_area_m2;
+                p.push(x, v, mass, rho, 1e5 * (1 + k + l) as f64, 0);
+            }
+        }
+        let fluid: Box<dyn MaterialModel<2>> = Box::new(FluidModel {
+            eos: IdealGas::new(1.4).expect("valid"),
+            min_density_kg_m3: 0.0,
+        });
+        let settings = SphSettings {
+            geometry: Geometry::Axisymmetric,
+            ..SphSettings::default()
+        };
+        Simulation::new(p, vec![fluid], settings, vec![], vec![]).expect("valid")
+    }
+
+    #[test]
+    fn merging_thin_rings_keeps_mass_axial_momentum_and_energy_and_sums_their_areas() {
+        let dx = 1e-3;
+        let mut sim = rings(0.09 * dx * dx);
+        let p = &sim.particles;
+        let mass: f64 = p.mass_kg.iter().sum();
+        let axial: f64 = (0..p.len())
+            .map(|i| p.mass_kg[i] * p.velocity_m_s[i][1])
+            .sum();
+        let area: f64 = (0..p.len())
+            .map(|i| p.mass_kg[i] / (TAU * p.position_m[i][0] * p.density_kg_m3[i]))
+            .sum();
+        let energy = sim.energy_budget_j();
+        let merged = sim.coalesce_thin_rings(0.25 * dx * dx).expect("merges");
+        let p = &sim.particles;
+        assert_eq!(merged, 12, "24 thin rings pair up");
+        assert_eq!(p.len(), 12);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-30);
+        assert!(close(p.mass_kg.iter().sum(), mass));
+        let axial_after: f64 = (0..p.len())
+            .map(|i| p.mass_kg[i] * p.velocity_m_s[i][1])
+            .sum();
+        assert!((axial_after - axial).abs() <= 1e-12 * mass * 30.0);
+        let area_after: f64 = (0..p.len())
+            .map(|i| p.mass_kg[i] / (TAU * p.position_m[i][0] * p.density_kg_m3[i]))
+            .sum();
+        assert!(close(area_after, area), "{area_after} vs {area}");
+        assert!(close(sim.energy_budget_j(), energy));
+    }
+
+    #[test]
+    fn rings_at_or_above_the_floor_are_left_alone() {
+        let dx = 1e-3;
+        let mut sim = rings(0.3 * dx * dx);
+        assert_eq!(sim.coalesce_thin_rings(0.25 * dx * dx).expect("runs"), 0);
+        assert_eq!(sim.particles.len(), 24);
+        assert_eq!(sim.coalesce_thin_rings(f64::NAN).expect("runs"), 0);
+    }
+}

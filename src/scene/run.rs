@@ -211,6 +211,7 @@ impl<const D: usize> JetRun<D> {
                 },
             );
             self.failed_debris_volume_m3 += debris_m3;
+            self.sim.coalesce_if_due(self.domain.spacing_m)?;
             on_step(&self.sim);
         }
         Ok(())

@@ -26,7 +26,21 @@ use std::f64::consts::TAU;
 /// A partner is sought within this many widths sqrt(floor) of the ring.
 const PARTNER_REACH_WIDTHS: f64 = 2.0;
 
+/// Steps between two coalescing passes: a pass that merges evaluates the rates again.
+const INTERVAL_STEPS: u64 = 10;
+
 impl<const D: usize> Simulation<D> {
+    /// Coalesces the thin rings every few steps when `ring_coalescing` is on, with its floor in
+    /// squares of `spacing_m`, the spacing the particles were laid at; returns how many rings
+    /// were merged away (0 when off, planar, or not due).
+    pub fn coalesce_if_due(&mut self, spacing_m: f64) -> Result<usize, SphError> {
+        let fraction = self.settings().ring_coalescing;
+        if fraction <= 0.0 || self.steps() % INTERVAL_STEPS != 0 {
+            return Ok(0);
+        }
+        self.coalesce_thin_rings(fraction * spacing_m * spacing_m)
+    }
+
     /// Merges pairs of neighbouring fluid rings whose areas in the r-z plane are both below
     /// `min_area_m2` (module doc); returns how many rings were merged away. Nothing happens in
     /// the planar geometry, or with a floor that is not positive and finite.
@@ -169,6 +183,20 @@ mod tests {
             .sum();
         assert!(close(area_after, area), "{area_after} vs {area}");
         assert!(close(sim.energy_budget_j(), energy));
+    }
+
+    #[test]
+    fn the_setting_merges_only_when_on_and_every_few_steps() {
+        let dx = 1e-3;
+        let mut sim = rings(0.09 * dx * dx);
+        assert_eq!(sim.coalesce_if_due(dx).expect("off"), 0);
+        sim.settings.ring_coalescing = 0.25;
+        sim.step(f64::INFINITY).expect("steps");
+        assert_eq!(sim.coalesce_if_due(dx).expect("not due"), 0);
+        while sim.steps() % INTERVAL_STEPS != 0 {
+            sim.step(f64::INFINITY).expect("steps");
+        }
+        assert!(sim.coalesce_if_due(dx).expect("due") > 0);
     }
 
     #[test]

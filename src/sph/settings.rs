@@ -61,6 +61,12 @@ pub struct SphSettings {
     /// field is not diffused where the kernel is truncated or the particles disordered (walls,
     /// the axis, free surfaces; Molteni & Colagrossi's form diffuses it there). Off by default.
     pub density_diffusion_correction: bool,
+    /// The area floor of the r-z fluid rings' coalescing (`super::coalescing`), in squares of the
+    /// spacing the particles were laid at (the drivers that know it pass it:
+    /// `Simulation::coalesce_if_due`); 0 switches it off (default). At 0.3 `impinging-jet`
+    /// takes 3-4x fewer steps with the wall's load within 3 %, but its pressure integral at the
+    /// wall 10-25 % low (verification/README.md).
+    pub ring_coalescing: f64,
     /// The fluids' axis floor in r-z, in widths of the ring's cross-section sqrt(A) (A = m / eta,
     /// the particle's area): a fluid ring whose centre comes closer to the axis than this is
     /// reflected back outside it (the axis in `super::geometry`). 0.5 (default): an annulus of that
@@ -99,6 +105,7 @@ impl Default for SphSettings {
             viscosity_decay: 0.2,
             density_diffusion: 0.0,
             density_diffusion_correction: false,
+            ring_coalescing: 0.0,
             axis_floor: 0.5,
             cfl: 0.3,
             force_cfl: 0.25,
@@ -198,6 +205,13 @@ impl SphSettings {
             self.density_diffusion,
             0.0..=1.0,
             "must lie in [0, 1]",
+        )?;
+        // Two rings below the floor merge into at most twice its area: at most one spacing^2.
+        within(
+            "ring_coalescing",
+            self.ring_coalescing,
+            0.0..=0.5,
+            "must lie in [0, 0.5] (squares of the spacing)",
         )?;
         // Beyond half a width the floor would hold off the axis a ring whose annulus fits.
         within(

@@ -71,8 +71,6 @@ const BLOCK_MARGIN_SPACINGS: f64 = 4.0;
 /// thinner than 0.3 dx^2 (h below 0.71 dx) merge in pairs. Chosen after trying 0.3 and 0.45 at
 /// R / dx = 16 (water: errors within a per cent of each other, 3.6x and 4.7x faster).
 const COALESCING_AREA_SPACINGS2: f64 = 0.3;
-/// Steps between two coalescing passes (each pass evaluates the rates again when it merges).
-const COALESCING_INTERVAL_STEPS: u64 = 10;
 /// The band next to the axis the stagnation fit leaves out, in smoothing lengths of the
 /// lattice (2h: a kernel's reach).
 const AXIS_BAND_SMOOTHING_LENGTHS: f64 = 2.0;
@@ -117,8 +115,13 @@ impl Numerics {
         };
         match self {
             Numerics::Fixed => fixed,
-            Numerics::Switch | Numerics::SwitchCoalescing => SphSettings {
+            Numerics::Switch => SphSettings {
                 viscosity: ViscosityForm::Switch,
+                ..fixed
+            },
+            Numerics::SwitchCoalescing => SphSettings {
+                viscosity: ViscosityForm::Switch,
+                ring_coalescing: COALESCING_AREA_SPACINGS2,
                 ..fixed
             },
             Numerics::SwitchDiffusion => SphSettings {
@@ -497,11 +500,9 @@ fn run(
             failure = e.to_string();
             break;
         }
-        if numerics == Numerics::SwitchCoalescing && sim.steps() % COALESCING_INTERVAL_STEPS == 0 {
-            if let Err(e) = sim.coalesce_thin_rings(COALESCING_AREA_SPACINGS2 * dx * dx) {
-                failure = e.to_string();
-                break;
-            }
+        if let Err(e) = sim.coalesce_if_due(dx) {
+            failure = e.to_string();
+            break;
         }
         let (t_before, t) = (t, sim.time_s());
         let mut outflow_kg_m_s = 0.0;

@@ -1199,6 +1199,13 @@ mod tests {
             ),
             (
                 SphSettings {
+                    ring_coalescing: 0.6,
+                    ..SphSettings::default()
+                },
+                "ring_coalescing",
+            ),
+            (
+                SphSettings {
                     viscosity_alpha: f64::NAN,
                     ..SphSettings::default()
                 },

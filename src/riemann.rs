@@ -323,6 +323,30 @@ pub fn stagnation_pressure_pa<E: FluidEos>(
     Err(RiemannError::NoStagnationState { speed_m_s })
 }
 
+/// The specific internal energy at `density_kg_m3` on the isentrope through (`from_density_kg_m3`,
+/// `from_energy_j_kg`) [J/kg]: de = p / rho^2 d rho, by the steps of the stagnation solve.
+pub fn isentrope_energy_j_kg<E: FluidEos>(
+    eos: &E,
+    from_density_kg_m3: f64,
+    from_energy_j_kg: f64,
+    density_kg_m3: f64,
+) -> Result<f64, RiemannError> {
+    let start = eos.state(from_density_kg_m3, from_energy_j_kg)?;
+    let mut node = IsentropeNode {
+        ln_density: from_density_kg_m3.ln(),
+        energy_j_kg: from_energy_j_kg,
+        velocity_m_s: 0.0,
+        pressure_pa: start.pressure_pa,
+        sound_speed_m_s: start.sound_speed_m_s,
+    };
+    let span = density_kg_m3.ln() - node.ln_density;
+    let steps = (span.abs() / ISENTROPE_STEP).ceil().max(1.0);
+    for _ in 0..steps as usize {
+        node = isentrope_step(eos, &node, span / steps, 0.0)?;
+    }
+    Ok(node.energy_j_kg)
+}
+
 /// Integrates the isentrope from `outer` down to `pressure` (< p_outer), keeping every node.
 fn rarefaction<E: FluidEos>(
     eos: &E,
@@ -622,6 +646,16 @@ mod tests {
             max_relative = 2e-6
         );
         assert!(sol.shock_speeds_m_s().0.is_none());
+    }
+
+    #[test]
+    fn the_isentrope_of_an_ideal_gas_is_e_proportional_to_rho_to_the_gamma_less_one() {
+        let gas = IdealGas::new(1.4).unwrap();
+        for rho in [0.5, 0.9, 1.0, 1.3, 4.0] {
+            let e = isentrope_energy_j_kg(&gas, 1.0, 2.5, rho).unwrap();
+            let exact = 2.5 * f64::powf(rho, 0.4);
+            assert!((e / exact - 1.0).abs() < 1e-9, "rho {rho}: {e} vs {exact}");
+        }
     }
 
     #[test]

@@ -30,7 +30,11 @@
 //! 2 R by 4 R / u); the jet fills the inlet-to-wall gap at t = 0, its front touching the wall.
 //! The fluid leaves at r > 3 R or above twice the inlet. Writes `convergence.csv` (with the
 //! wall time of each run: the cost of each choice), `profile.csv` (the wall pressure p(r) / p0
-//! of every run), `history.csv` (force and axis pressure against time) and a plot of each.
+//! of every run), `history.csv` (force and axis pressure against time) and a plot of each, and
+//! `stagnation_zone.csv`: the window's means in cells of dx within 8 dx of the axis and the wall
+//! (particles per cell, density, internal energy above the jet's isentrope at that density,
+//! pressure, the velocity's fluctuation about its mean, h), the diagnosis of the r-z stagnation
+//! zone against the plane's (verification/README.md).
 
 use crate::harness::tolerances::Mode;
 use crate::harness::{Case, CaseContext, HarnessError, Metric};
@@ -39,7 +43,7 @@ use crate::io::write_csv;
 use nalgebra::SVector;
 use rockjet::eos::gruneisen::{Gruneisen, GruneisenParameters};
 use rockjet::kernel::Kernel;
-use rockjet::riemann::{stagnation_pressure_pa, ExactRiemann, Primitive};
+use rockjet::riemann::{isentrope_energy_j_kg, stagnation_pressure_pa, ExactRiemann, Primitive};
 use rockjet::scene::{JetInflow, Scene};
 use rockjet::sph::boundary::{InflowBuffer, MirrorKind, MirrorPlane, NonReflecting};
 use rockjet::sph::geometry::Geometry;
@@ -261,10 +265,45 @@ struct HistoryRow {
     axis_pressure_over_stagnation: f64,
 }
 
+/// Cells of dx along r and along z in `stagnation_zone.csv`.
+const ZONE_CELLS: usize = 8;
+
+/// One zone cell's sums over the window's steps.
+#[derive(Debug, Clone, Copy, Default)]
+struct ZoneSums {
+    samples: f64,
+    density_kg_m3: f64,
+    energy_j_kg: f64,
+    pressure_pa: f64,
+    velocity_m_s: SVector<f64, 2>,
+    speed_squared: f64,
+    smoothing_length_m: f64,
+}
+
+#[derive(Serialize)]
+struct ZoneRow {
+    fluid: &'static str,
+    target: &'static str,
+    numerics: &'static str,
+    cells_across: usize,
+    r_over_dx: f64,
+    z_over_dx: f64,
+    particles_per_cell: f64,
+    density_kg_m3: f64,
+    /// The mean e less the e of the jet's isentrope at the mean density: the heat the
+    /// numerics put in [J/kg].
+    energy_above_isentrope_j_kg: f64,
+    pressure_over_stagnation: f64,
+    /// The rms of the velocity about the cell's mean [m/s].
+    velocity_fluctuation_m_s: f64,
+    h_over_dx: f64,
+}
+
 struct Run {
     row: ConvergenceRow,
     profile: Vec<ProfileRow>,
     history: Vec<HistoryRow>,
+    zone: Vec<ZoneRow>,
 }
 
 /// What the jet lands on.
@@ -483,6 +522,7 @@ fn run(
     // The axial momentum the outflow takes in the window [kg m/s], and the window's time [s].
     let mut outflow_axial_momentum = (0.0, 0.0);
     let mut history = Vec::new();
+    let (mut zone, mut zone_steps) = (vec![ZoneSums::default(); ZONE_CELLS * ZONE_CELLS], 0.0);
     let mut failure = String::new();
     while sim.time_s() < window.1 {
         let t = sim.time_s();
@@ -543,6 +583,20 @@ fn run(
             }
         }
         if (window.0..=window.1).contains(&t) {
+            zone_steps += 1.0;
+            for &i in &fluid {
+                let (r, z) = (p.position_m[i][0] / dx, height(i).max(0.0) / dx);
+                if r < ZONE_CELLS as f64 && z < ZONE_CELLS as f64 {
+                    let cell = &mut zone[r as usize * ZONE_CELLS + z as usize];
+                    cell.samples += 1.0;
+                    cell.density_kg_m3 += p.density_kg_m3[i];
+                    cell.energy_j_kg += p.energy_j_kg[i];
+                    cell.pressure_pa += p.pressure_pa[i];
+                    cell.velocity_m_s += p.velocity_m_s[i];
+                    cell.speed_squared += p.velocity_m_s[i].norm_squared();
+                    cell.smoothing_length_m += p.smoothing_length_m[i];
+                }
+            }
             forces.push(force);
             exchange_forces.push(sim.net_force_n(fluid_id)[1]);
             axis_pressures.push(axis_pa);
@@ -591,7 +645,36 @@ fn run(
             },
         })
         .collect();
+    let zone = zone
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.samples > 0.0)
+        .map(|(k, s)| {
+            let n = s.samples;
+            let (density, velocity) = (s.density_kg_m3 / n, s.velocity_m_s / n);
+            let isentrope =
+                isentrope_energy_j_kg(&jet.eos, jet.density_kg_m3, jet.energy_j_kg, density)
+                    .unwrap_or(f64::NAN);
+            ZoneRow {
+                fluid: jet.name,
+                target: target.name(),
+                numerics: numerics.name(),
+                cells_across: cells,
+                r_over_dx: (k / ZONE_CELLS) as f64 + 0.5,
+                z_over_dx: (k % ZONE_CELLS) as f64 + 0.5,
+                particles_per_cell: n / zone_steps,
+                density_kg_m3: density,
+                energy_above_isentrope_j_kg: s.energy_j_kg / n - isentrope,
+                pressure_over_stagnation: s.pressure_pa / n / exact.stagnation_pa,
+                velocity_fluctuation_m_s: (s.speed_squared / n - velocity.norm_squared())
+                    .max(0.0)
+                    .sqrt(),
+                h_over_dx: s.smoothing_length_m / n / dx,
+            }
+        })
+        .collect();
     Ok(Run {
+        zone,
         row: ConvergenceRow {
             fluid: jet.name,
             target: target.name(),
@@ -654,6 +737,7 @@ impl Case for ImpingingJet {
             jet_case("water", "water", "gruneisen-water")?,
         ];
         let (mut rows, mut profiles, mut histories) = (Vec::new(), Vec::new(), Vec::new());
+        let mut zones = Vec::new();
         let mut metrics = Vec::new();
         let mut energy: f64 = 0.0;
         // The finest resolution every choice runs at: the plots compare them there.
@@ -679,6 +763,7 @@ impl Case for ImpingingJet {
                         histories.extend(run.history);
                     }
                     profiles.extend(run.profile);
+                    zones.extend(run.zone);
                     rows.push(run.row);
                 }
             }
@@ -709,11 +794,13 @@ impl Case for ImpingingJet {
                 ));
             }
             profiles.extend(block.profile);
+            zones.extend(block.zone);
             rows.push(block.row);
         }
         metrics.push(Metric::new("energy_error", energy));
         write_csv(&ctx.dir.join("convergence.csv"), &rows)?;
         write_csv(&ctx.dir.join("profile.csv"), &profiles)?;
+        write_csv(&ctx.dir.join("stagnation_zone.csv"), &zones)?;
         write_csv(&ctx.dir.join("history.csv"), &histories)?;
         let finest = cells_compared;
         for jet in &jets {

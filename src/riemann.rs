@@ -97,6 +97,24 @@ struct IsentropeNode {
     sound_speed_m_s: f64,
 }
 
+impl IsentropeNode {
+    /// The node of the state (rho, e) with no velocity.
+    fn at_rest<E: FluidEos>(
+        eos: &E,
+        density_kg_m3: f64,
+        energy_j_kg: f64,
+    ) -> Result<Self, EosError> {
+        let state = eos.state(density_kg_m3, energy_j_kg)?;
+        Ok(Self {
+            ln_density: density_kg_m3.ln(),
+            energy_j_kg,
+            velocity_m_s: 0.0,
+            pressure_pa: state.pressure_pa,
+            sound_speed_m_s: state.sound_speed_m_s,
+        })
+    }
+}
+
 /// The wave between an outer state and the star region.
 #[derive(Debug, Clone, PartialEq)]
 enum Wave {
@@ -287,16 +305,9 @@ pub fn stagnation_pressure_pa<E: FluidEos>(
     energy_j_kg: f64,
     speed_m_s: f64,
 ) -> Result<f64, RiemannError> {
-    let start = eos.state(density_kg_m3, energy_j_kg)?;
     let enthalpy =
         |node: &IsentropeNode| node.energy_j_kg + node.pressure_pa / node.ln_density.exp();
-    let mut node = IsentropeNode {
-        ln_density: density_kg_m3.ln(),
-        energy_j_kg,
-        velocity_m_s: 0.0,
-        pressure_pa: start.pressure_pa,
-        sound_speed_m_s: start.sound_speed_m_s,
-    };
+    let mut node = IsentropeNode::at_rest(eos, density_kg_m3, energy_j_kg)?;
     let target = enthalpy(&node) + 0.5 * speed_m_s * speed_m_s;
     // Stagnation compresses by less than a factor e^3 for any subsonic-to-hypersonic liquid here.
     for _ in 0..(3.0 / ISENTROPE_STEP) as usize {
@@ -331,14 +342,7 @@ pub fn isentrope_energy_j_kg<E: FluidEos>(
     from_energy_j_kg: f64,
     density_kg_m3: f64,
 ) -> Result<f64, RiemannError> {
-    let start = eos.state(from_density_kg_m3, from_energy_j_kg)?;
-    let mut node = IsentropeNode {
-        ln_density: from_density_kg_m3.ln(),
-        energy_j_kg: from_energy_j_kg,
-        velocity_m_s: 0.0,
-        pressure_pa: start.pressure_pa,
-        sound_speed_m_s: start.sound_speed_m_s,
-    };
+    let mut node = IsentropeNode::at_rest(eos, from_density_kg_m3, from_energy_j_kg)?;
     let span = density_kg_m3.ln() - node.ln_density;
     let steps = (span.abs() / ISENTROPE_STEP).ceil().max(1.0);
     for _ in 0..steps as usize {

@@ -51,12 +51,11 @@ impl<const D: usize> Simulation<D> {
             return Ok(0);
         }
         let p = &self.particles;
-        let area = |i: usize| p.mass_kg[i] / (TAU * p.position_m[i][0] * p.density_kg_m3[i]);
         let thin: Vec<usize> = (0..p.len())
             .filter(|&i| {
                 self.materials[p.material[i] as usize].shear_modulus_pa() == 0.0
                     && !self.in_inflow_buffer(i)
-                    && area(i) < min_area_m2
+                    && self.area_m2(i) < min_area_m2
             })
             .collect();
         if thin.len() < 2 {
@@ -103,13 +102,17 @@ impl<const D: usize> Simulation<D> {
         Ok(pairs.len())
     }
 
+    /// A ring's area in the r-z plane, m / (2 pi r rho) [m^2].
+    fn area_m2(&self, i: usize) -> f64 {
+        self.particles.mass_kg[i] / self.pair_density(i)
+    }
+
     /// Ring i becomes the union of rings i and j (j is removed by the caller).
     fn merge_rings(&mut self, i: usize, j: usize) {
+        let merged_area = self.area_m2(i) + self.area_m2(j);
         let p = &mut self.particles;
         let (mi, mj) = (p.mass_kg[i], p.mass_kg[j]);
         let m = mi + mj;
-        let area = |k: usize| p.mass_kg[k] / (TAU * p.position_m[k][0] * p.density_kg_m3[k]);
-        let merged_area = area(i) + area(j);
         let total_energy =
             |k: usize| p.mass_kg[k] * (p.energy_j_kg[k] + 0.5 * p.velocity_m_s[k].norm_squared());
         let energy = total_energy(i) + total_energy(j);
@@ -118,6 +121,7 @@ impl<const D: usize> Simulation<D> {
         p.position_m[i] = x;
         p.velocity_m_s[i] = v;
         p.mass_kg[i] = m;
+        // rho = m / (2 pi r A), the inverse of the area above.
         p.density_kg_m3[i] = m / (TAU * x[0] * merged_area);
         p.energy_j_kg[i] = energy / m - 0.5 * v.norm_squared();
         self.viscosity_alpha[i] = self.viscosity_alpha[i].max(self.viscosity_alpha[j]);

@@ -31,10 +31,10 @@
 //! The fluid leaves at r > 3 R or above twice the inlet. Writes `convergence.csv` (with the
 //! wall time of each run: the cost of each choice), `profile.csv` (the wall pressure p(r) / p0
 //! of every run), `history.csv` (force and axis pressure against time) and a plot of each, and
-//! `stagnation_zone.csv`: the window's means in cells of dx within 8 dx of the axis and the wall
+//! `stagnation_zone.csv`: the window's means in cells of dx within R of the axis and the wall
 //! (particles per cell, density, internal energy above the jet's isentrope at that density,
-//! pressure, the velocity's fluctuation about its mean, h), the diagnosis of the r-z stagnation
-//! zone against the plane's (verification/README.md).
+//! pressure, the velocity's fluctuation about its mean, h, the switch's alpha), the diagnosis of
+//! the r-z stagnation zone against the plane's (verification/README.md).
 
 use crate::harness::tolerances::Mode;
 use crate::harness::{Case, CaseContext, HarnessError, Metric};
@@ -265,8 +265,9 @@ struct HistoryRow {
     axis_pressure_over_stagnation: f64,
 }
 
-/// Cells of dx along r and along z in `stagnation_zone.csv`.
-const ZONE_CELLS: usize = 8;
+/// `stagnation_zone.csv` covers r < R and z < R, the whole region where the jet turns, in
+/// cells of dx (R / dx of them along each axis): the noise is born up in it, not at the wall
+/// (verification/README.md).
 
 /// One zone cell's sums over the window's steps.
 #[derive(Debug, Clone, Copy, Default)]
@@ -278,6 +279,7 @@ struct ZoneSums {
     velocity_m_s: SVector<f64, 2>,
     speed_squared: f64,
     smoothing_length_m: f64,
+    viscosity_alpha: f64,
 }
 
 #[derive(Serialize)]
@@ -297,6 +299,8 @@ struct ZoneRow {
     /// The rms of the velocity about the cell's mean [m/s].
     velocity_fluctuation_m_s: f64,
     h_over_dx: f64,
+    /// The viscosity's alpha (the switch's, before its shear limiter) [-].
+    viscosity_alpha: f64,
 }
 
 struct Run {
@@ -522,7 +526,7 @@ fn run(
     // The axial momentum the outflow takes in the window [kg m/s], and the window's time [s].
     let mut outflow_axial_momentum = (0.0, 0.0);
     let mut history = Vec::new();
-    let (mut zone, mut zone_steps) = (vec![ZoneSums::default(); ZONE_CELLS * ZONE_CELLS], 0.0);
+    let (mut zone, mut zone_steps) = (vec![ZoneSums::default(); cells * cells], 0.0);
     let mut failure = String::new();
     while sim.time_s() < window.1 {
         let t = sim.time_s();
@@ -586,8 +590,8 @@ fn run(
             zone_steps += 1.0;
             for &i in &fluid {
                 let (r, z) = (p.position_m[i][0] / dx, height(i).max(0.0) / dx);
-                if r < ZONE_CELLS as f64 && z < ZONE_CELLS as f64 {
-                    let cell = &mut zone[r as usize * ZONE_CELLS + z as usize];
+                if r < cells as f64 && z < cells as f64 {
+                    let cell = &mut zone[r as usize * cells + z as usize];
                     cell.samples += 1.0;
                     cell.density_kg_m3 += p.density_kg_m3[i];
                     cell.energy_j_kg += p.energy_j_kg[i];
@@ -595,6 +599,7 @@ fn run(
                     cell.velocity_m_s += p.velocity_m_s[i];
                     cell.speed_squared += p.velocity_m_s[i].norm_squared();
                     cell.smoothing_length_m += p.smoothing_length_m[i];
+                    cell.viscosity_alpha += sim.viscosity_alphas()[i];
                 }
             }
             forces.push(force);
@@ -660,8 +665,8 @@ fn run(
                 target: target.name(),
                 numerics: numerics.name(),
                 cells_across: cells,
-                r_over_dx: (k / ZONE_CELLS) as f64 + 0.5,
-                z_over_dx: (k % ZONE_CELLS) as f64 + 0.5,
+                r_over_dx: (k / cells) as f64 + 0.5,
+                z_over_dx: (k % cells) as f64 + 0.5,
                 particles_per_cell: n / zone_steps,
                 density_kg_m3: density,
                 energy_above_isentrope_j_kg: s.energy_j_kg / n - isentrope,
@@ -670,6 +675,7 @@ fn run(
                     .max(0.0)
                     .sqrt(),
                 h_over_dx: s.smoothing_length_m / n / dx,
+                viscosity_alpha: s.viscosity_alpha / n,
             }
         })
         .collect();

@@ -283,12 +283,6 @@ impl<const D: usize> Simulation<D> {
         &self.rates
     }
 
-    /// Each particle's alpha of the viscosity switch (`super::viscosity_switch`; the fixed
-    /// `viscosity_alpha` where the switch is off) [-].
-    pub fn viscosity_alphas(&self) -> &[f64] {
-        &self.viscosity_alpha
-    }
-
     /// The numerical settings.
     pub fn settings(&self) -> &SphSettings {
         &self.settings

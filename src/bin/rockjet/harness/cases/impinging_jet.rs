@@ -265,11 +265,9 @@ struct HistoryRow {
     axis_pressure_over_stagnation: f64,
 }
 
-/// `stagnation_zone.csv` covers r < R and z < R, the whole region where the jet turns, in
-/// cells of dx (R / dx of them along each axis): the noise is born up in it, not at the wall
-/// (verification/README.md).
-
-/// One zone cell's sums over the window's steps.
+/// One cell's sums over the window's steps for `stagnation_zone.csv`, which covers r < R and
+/// z < R, the whole region where the jet turns, in cells of dx (R / dx of them along each
+/// axis): the noise is born up in it, not at the wall (verification/README.md).
 #[derive(Debug, Clone, Copy, Default)]
 struct ZoneSums {
     samples: f64,
@@ -599,7 +597,7 @@ fn run(
                     cell.velocity_m_s += p.velocity_m_s[i];
                     cell.speed_squared += p.velocity_m_s[i].norm_squared();
                     cell.smoothing_length_m += p.smoothing_length_m[i];
-                    cell.viscosity_alpha += sim.viscosity_alphas()[i];
+                    cell.viscosity_alpha += sim.viscosity_alpha()[i];
                 }
             }
             forces.push(force);

@@ -63,6 +63,11 @@
 //! measured on a gas at rest in a closed cylinder, the density drift at the axis is 1e-12 with
 //! it. The strain rate the solids see is the same-material velocity gradient
 //! L_i = sum_j A_j (v_j - v_i) (x) grad_i W_ij with the hoop component D_tt = v_r / r.
+//! A ring with N_i = 0 (no neighbour off its own radius: a splash ring flying alone) has no
+//! hoop force or work, and its continuity leaves the hoop rate out too: the kernel cannot see
+//! its cross-section thicken as it contracts, and the rate alone crushed a free CO2 ring flying
+//! toward the axis to twice its density and 117 GPa (a round jet on rock at 1.4 mm, whose time
+//! step then stalled the run).
 //! h follows the particle's area: h = smoothing_factor sqrt(m / eta).
 //!
 //! Why two forms (tools/rz-stability/ holds the linearised model of the operators): with the
@@ -207,7 +212,14 @@ impl<const D: usize> Simulation<D> {
             let r = ring_radius_m(x);
             let v_r = p.velocity_m_s[i][0];
             let hoop_stress = p.deviator_pa[i][(2, 2)] - p.pressure_pa[i];
-            rate.density_rate_kg_m3_s -= rho * v_r / r;
+            // A ring with no neighbour off its own radius (N = 0: an isolated splash ring) has
+            // no hoop force or work; its density leaves the hoop rate out with them, as the
+            // kernel cannot see its cross-section thicken as it contracts (with the rate, a free
+            // CO2 ring flying at 62 m/s toward the axis reached twice its density and 117 GPa
+            // in 30 us, and its sound speed stalled the run).
+            if rate.radial_moment != 0.0 {
+                rate.density_rate_kg_m3_s -= rho * v_r / r;
+            }
             // The hoop term in the pair loop's own discrete 1/r (the radial moment over r, 1 / r
             // in the continuum), so that a uniform stress is in exact equilibrium.
             let inverse_radius = rate.radial_moment / r;
@@ -344,7 +356,9 @@ mod tests {
             // every pair; that form over-compressed the Noh shock and spoilt the fluid's
             // stagnation pressure, so fluids keep the areal form and a solid's continuity weighs
             // by mass, conjugate where neighbours share a density: the rings here are solid and
-            // share one.)
+            // share one. Changed again on 2026-12-24: a ring with no neighbour off its own
+            // radius, N = 0, as two coincident rings, leaves the hoop rate out of its density
+            // rate; the remainder there is the deviator's, -(m / rho) S_tt v_r / r.)
             let mut p = Particles::default();
             for &(r, z, vr, vz) in &points {
                 let material = 1;
@@ -378,7 +392,12 @@ mod tests {
                 let pressure_power = pressure * rate.density_rate_kg_m3_s / rho;
                 let stress_power = m / rho * (pressure_power + deviator_power);
                 let hoop_stress = s[(2, 2)] - pressure;
-                let remainder = m / rho * hoop_stress * (rate.radial_moment - 1.0) * hoop_rate;
+                // A ring with N = 0 leaves the hoop rate out of its density rate too, so its
+                // pressure does no hoop work, and only its deviator's is left over.
+                let isolated_pressure = if rate.radial_moment == 0.0 { pressure } else { 0.0 };
+                let remainder = m / rho
+                    * (hoop_stress * (rate.radial_moment - 1.0) - isolated_pressure)
+                    * hoop_rate;
                 sum += force_power + stress_power + remainder;
                 scale += force_power.abs() + stress_power.abs() + remainder.abs();
             }
@@ -500,6 +519,30 @@ mod tests {
             Simulation::new(q, gas, axisymmetric(), vec![], vec![]).err(),
             Some(SphError::AxisymmetricDimension { dimension: 3 })
         ));
+    }
+
+    #[test]
+    fn an_isolated_ring_flying_toward_the_axis_keeps_its_density() {
+        // A gas ring alone (no neighbour within 2h) moving inward: no hoop force, no hoop work,
+        // and so no hoop compression; a second one, with a neighbour beside it, has its rate.
+        let dx = 0.05;
+        let mut p = Particles::default();
+        let mass = Geometry::Axisymmetric.cell_mass_kg(&SVector::<f64, 2>::from([1.0, 1.0]), 1.0, dx);
+        p.push(SVector::<f64, 2>::from([1.0, 1.0]), SVector::from([-3.0, 2.0]), mass, 1.0, 1.0, 0);
+        for r in [1.0, 1.0 + dx] {
+            let x = SVector::<f64, 2>::from([r, 3.0]);
+            let mass = Geometry::Axisymmetric.cell_mass_kg(&x, 1.0, dx);
+            p.push(x, SVector::from([-3.0, 0.0]), mass, 1.0, 1.0, 0);
+        }
+        let sim = Simulation::new(p, materials(), axisymmetric(), vec![], vec![]).unwrap();
+        let alone = &sim.rates[0];
+        assert_eq!(alone.radial_moment, 0.0);
+        assert_eq!(alone.density_rate_kg_m3_s, 0.0);
+        assert_eq!(alone.energy_rate_w_kg, 0.0);
+        assert_eq!(alone.acceleration_m_s2, SVector::<f64, 2>::zeros());
+        // The pair moves as one: only the hoop rate, 3 / r rho, is left of its density rate.
+        let paired = sim.rates[1].density_rate_kg_m3_s;
+        assert!((paired - 3.0).abs() < 1e-12, "{paired}");
     }
 
     #[test]

@@ -69,7 +69,8 @@ pub enum FlawError {
 }
 
 /// SplitMix64: a 64-bit state advanced by a constant, output mixed (Steele, Lea & Flood 2014).
-struct SplitMix64(u64);
+/// Also the scenes' lattice jitter (`crate::scene`).
+pub(crate) struct SplitMix64(pub(crate) u64);
 
 impl SplitMix64 {
     fn next_u64(&mut self) -> u64 {
@@ -81,7 +82,7 @@ impl SplitMix64 {
     }
 
     /// Uniform in [0, 1), from the top 53 bits.
-    fn next_unit(&mut self) -> f64 {
+    pub(crate) fn next_unit(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 }

@@ -1,5 +1,5 @@
 //! The pit and the fracture in physical units, independent of any bin width: the measures of
-//! `verification/claims-v2.md` ("Metrics, in physical units"), written there before this code.
+//! `verification/claims.md` ("Metrics, in physical units"), written there before this code.
 //!
 //! - Depth profile d(r): the rock points in ring columns one spacing dx wide (column k holds the
 //!   points with k dx <= r < (k + 1) dx, the lattice column at (k + 1/2) dx). Going down a column
@@ -24,9 +24,9 @@
 //!   points above the cap, and not thrown above the surface (as for the columns), count. The impact region is the failed rock the jet's pit exposes
 //!   within R_jet of the axis: failed points there less than dx below their column's depth d
 //!   (below the surface itself where there is no pit). Within one spacing of the cap the length
-//!   is not resolvable. (claims-v2.md first said "at the surface"; once the pit has formed the
+//!   is not resolvable. (claims.md first said "at the surface"; once the pit has formed the
 //!   failed rock at the surface has been washed out, and the first runs found no impact region
-//!   at all: the rule was replaced before any v2 verdict, claims-v2.md says so.)
+//!   at all: the rule was replaced before any v2 verdict, claims.md says so.)
 
 use super::{PitShape, RockPoint, MAX_BINS};
 use nalgebra::SVector;

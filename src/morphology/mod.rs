@@ -39,7 +39,7 @@
 //!
 //! [`columns`] measures the pit and the fracture without bins (in physical units: column depths,
 //! widths interpolated between columns, an axis zone of fixed length, the fracture connected to
-//! the impact), by the rules of `verification/claims-v2.md`.
+//! the impact), by the rules of `verification/claims.md`.
 
 pub mod columns;
 

@@ -7,7 +7,7 @@ use super::{
 use crate::material::crack_band::{
     sph_element_size_m, CrackBandError, CrackBandHjc, CrackBandState,
 };
-use crate::material::flaws::FlawError;
+use crate::material::flaws::{FlawError, SplitMix64};
 use crate::material::solid::ShearFreeWhenFailed;
 use crate::sph::boundary::{MirrorKind, MirrorPlane, NonReflecting};
 use crate::sph::model::{MaterialModel, SolidModel};
@@ -41,11 +41,17 @@ impl ResolvedScene {
         let geometry = self.settings.geometry;
         let mut p = Particles::<D>::default();
         let lateral = lattice::<D>((half_width / dx).round() as usize, dx, full_block);
+        let jitter = scene.rock.lattice_jitter;
+        // A stream of its own, not the flaws' (which draw from their seed as given), so that
+        // a member's jitter and flaws are independent draws even when their seeds are equal.
+        let mut draw = SplitMix64(scene.rock.lattice_seed ^ LATTICE_STREAM);
         for j in 0..(depth / dx).round() as usize {
             for offset in &lateral {
-                let mut x = *offset;
-                x[D - 1] = -(j as f64 + 0.5) * dx;
-                let mass = geometry.cell_mass_kg(&x, rho_rock, dx);
+                let mut site = *offset;
+                site[D - 1] = -(j as f64 + 0.5) * dx;
+                // The ring's mass is its cell's, so the block's mass does not depend on the draw.
+                let mass = geometry.cell_mass_kg(&site, rho_rock, dx);
+                let x = site.map(|c| c + jitter * dx * (2.0 * draw.next_unit() - 1.0));
                 p.push(x, SVector::zeros(), mass, rho_rock, 0.0, ROCK);
             }
         }
@@ -117,6 +123,9 @@ impl ResolvedScene {
         Ok((sim, inflow))
     }
 }
+
+/// Mixed into `rock.lattice_seed` to give the jitter its own random stream.
+const LATTICE_STREAM: u64 = 0x6A09_E667_F3BC_C909;
 
 /// Density floor of crack-band rock, as a fraction of rho0: rock that still carries tension is
 /// stretched at most to the softening's end eps_f (a few per cent at the scenes' spacings) before

@@ -254,6 +254,44 @@ eos = "seed-table1"
     }
 
     #[test]
+    fn the_rock_lattice_jitter_moves_each_site_by_at_most_its_fraction_and_keeps_the_mass() {
+        // In r-z, where a ring's mass depends on its radius: it keeps its cell's.
+        let build = |rock_lines: &str| {
+            let text = QUICK
+                .replace("dimension = 2", "dimension = \"axisymmetric\"")
+                .replace("depth_mm = 10.0", &format!("depth_mm = 10.0\n{rock_lines}"));
+            Scene::from_toml(&text)
+                .and_then(|s| s.resolve())
+                .and_then(|r| r.build::<2>())
+                .map_err(|e| e.to_string())
+        };
+        let (regular, _) = build("").unwrap();
+        let (jittered, _) = build("lattice_jitter = 0.05\nlattice_seed = 7").unwrap();
+        let (again, _) = build("lattice_jitter = 0.05\nlattice_seed = 7").unwrap();
+        let (other, _) = build("lattice_jitter = 0.05\nlattice_seed = 8").unwrap();
+        let dx = 1e-3; // QUICK's spacing
+        let (a, b) = (&regular.particles, &jittered.particles);
+        let mut largest: f64 = 0.0;
+        for i in (0..a.len()).filter(|&i| a.material[i] == 0) {
+            let offset = b.position_m[i] - a.position_m[i];
+            largest = largest.max(offset.amax());
+            assert_eq!(a.mass_kg[i], b.mass_kg[i], "the ring keeps its cell's mass");
+        }
+        // Every offset within 0.05 dx, and the draw not degenerate (some near the bound).
+        assert!(
+            largest <= 0.05 * dx * (1.0 + 1e-9) && largest > 0.04 * dx,
+            "{largest}"
+        );
+        assert_eq!(
+            b.position_m, again.particles.position_m,
+            "a seed draws one lattice"
+        );
+        assert_ne!(b.position_m, other.particles.position_m);
+        let refused = build("lattice_jitter = 0.3").err().unwrap_or_default();
+        assert!(refused.contains("rock.lattice_jitter"), "{refused}");
+    }
+
+    #[test]
     fn a_restored_checkpoint_steps_on_bitwise_like_the_original() {
         let scene = Scene::from_toml(QUICK).unwrap();
         let (mut original, _) = scene.resolve().unwrap().build::<2>().unwrap();

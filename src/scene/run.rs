@@ -12,7 +12,7 @@
 //! - the pit by the intact-surface rule ([`crate::morphology::pit_profile`]) on bins of two
 //!   spacings (a crack one particle column wide is not a pit), out to the boundary zone, with
 //!   its measures (the W-index's axis zone is then r < 4 spacings);
-//! - the same without bins, by the rules of `verification/claims-v2.md`
+//! - the same without bins, by the rules of `verification/claims.md`
 //!   ([`crate::morphology::columns`]): the pit of ring columns one spacing wide with widths
 //!   interpolated between them and an axis zone r < R_jet / 2, the fractured length connected to
 //!   the impact region, and the failed volume outside the boundary zone with that of the rock
@@ -67,7 +67,7 @@ pub struct Observation {
     /// `failed_volume_m3`). Failed rock that has left the domain is `failed_debris_volume_m3`.
     pub failed_volume_outside_zone_m3: f64,
     /// Volume of the rock that left the domain failed, at its reference density [m^3, or m^2
-    /// per unit thickness in 2-D]: with `failed_volume_outside_zone_m3`, claims-v2.md's
+    /// per unit thickness in 2-D]: with `failed_volume_outside_zone_m3`, claims.md's
     /// fractured volume.
     pub failed_debris_volume_m3: f64,
     /// Kinetic energy of all particles [J].

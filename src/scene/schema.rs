@@ -195,7 +195,23 @@ pub struct Rock {
     /// The Weibull flaws of `crack-band` (modulus, reference volume, seed).
     #[serde(default)]
     pub flaws: WeibullFlaws,
+    /// Largest random offset of a rock particle from its lattice site, per coordinate, in
+    /// spacings (default 0: the regular lattice; at most 0.25). The claims' ensembles use 0.05
+    /// (verification/claims.md): members that differ by a seed, not by their numerics.
+    #[serde(default)]
+    pub lattice_jitter: f64,
+    /// Seed of the jitter's draw (default 1).
+    #[serde(default = "default_lattice_seed")]
+    pub lattice_seed: u64,
 }
+
+fn default_lattice_seed() -> u64 {
+    1
+}
+
+/// Largest `rock.lattice_jitter` [spacings]: a quarter keeps every site inside its own cell's
+/// inner half, so no two particles come closer than half a spacing.
+const MAX_LATTICE_JITTER: f64 = 0.25;
 
 /// The rock's tensile fracture law.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
@@ -409,6 +425,13 @@ impl Scene {
                 value: self.jet.inlet_height_mm,
                 reason:
                     "must be at least jet.standoff_mm plus the inlet's buffer (4 run.spacing_mm)",
+            });
+        }
+        if !(0.0..=MAX_LATTICE_JITTER).contains(&self.rock.lattice_jitter) {
+            return Err(SceneError::Invalid {
+                key: "rock.lattice_jitter",
+                value: self.rock.lattice_jitter,
+                reason: "the jitter is a fraction of the spacing between 0 and 0.25",
             });
         }
         if self.run.spacing_mm > self.jet.radius_mm {

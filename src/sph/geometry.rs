@@ -527,8 +527,16 @@ mod tests {
         // and so no hoop compression; a second one, with a neighbour beside it, has its rate.
         let dx = 0.05;
         let mut p = Particles::default();
-        let mass = Geometry::Axisymmetric.cell_mass_kg(&SVector::<f64, 2>::from([1.0, 1.0]), 1.0, dx);
-        p.push(SVector::<f64, 2>::from([1.0, 1.0]), SVector::from([-3.0, 2.0]), mass, 1.0, 1.0, 0);
+        let mass =
+            Geometry::Axisymmetric.cell_mass_kg(&SVector::<f64, 2>::from([1.0, 1.0]), 1.0, dx);
+        p.push(
+            SVector::<f64, 2>::from([1.0, 1.0]),
+            SVector::from([-3.0, 2.0]),
+            mass,
+            1.0,
+            1.0,
+            0,
+        );
         for r in [1.0, 1.0 + dx] {
             let x = SVector::<f64, 2>::from([r, 3.0]);
             let mass = Geometry::Axisymmetric.cell_mass_kg(&x, 1.0, dx);

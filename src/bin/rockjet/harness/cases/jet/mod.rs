@@ -1,11 +1,14 @@
-//! The seed's jet results as cases (issue 8): `jet-temperature-sweep`, `jet-scco2-vs-water`,
-//! `jet-damage-stages`, and `seed-claims`, which writes `claims.csv` by the rules of
-//! `verification/claims.md`.
+//! The seed's jet results as cases (issues 8 and 17): `jet-temperature-sweep`,
+//! `jet-scco2-vs-water`, `jet-damage-stages`, `jet-rim-3d`, and `seed-claims`, which writes
+//! `claims.csv` by the rules of `verification/claims.md`.
 //!
 //! Every case runs 2-D scenes built from `scenes/co2-2d-quick.toml` (the seed's block, jet and
-//! nozzle) for each variant: fluid, inlet temperature, jet EOS choice and spacing. A variant runs
-//! once per `verify` process and is shared, through one [`store::RunStore`] made by [`cases`],
-//! by the cases that need it. Each run lasts until seed
+//! nozzle) for each variant: geometry, fluid, inlet temperature, jet EOS choice, spacing and
+//! ensemble member. The round jet in r-z ([`JetGeometry::RoundRz`], with the fluids' viscosity
+//! switch) decides the claims at three spacings with three seeds each (lattice jitter and flaws); the planar slab
+//! (v1's geometry and numerics, one member at two spacings) runs beside it as a labelled
+//! comparison. A variant runs once per `verify` process and is shared, through one
+//! [`store::RunStore`] made by [`cases`], by the cases that need it. Each run lasts until seed
 //! time 550 us (the jet's arrival is the seed's 100 us, claims.md) and is observed every 10 us.
 //!
 //! The cases gate on solver health only (claims.md): runs that stop, the energy budget against
@@ -25,8 +28,9 @@ use crate::harness::{Case, CaseContext, HarnessError, Metric};
 use crate::io::plot::{LinePlot, Series};
 use crate::io::{write_atomic, write_csv};
 use rockjet::eos::FluidKind;
-use rockjet::morphology::{three_stage_fit, PitShape};
-use rockjet::scene::{JetEos, Observation, Scene};
+use rockjet::morphology::{three_stage_fit, PitShape, StageFit};
+use rockjet::scene::{Dimension, JetEos, Observation, Scene};
+use rockjet::sph::settings::ViscosityForm;
 use serde::Serialize;
 use std::sync::Arc;
 use store::RunStore;
@@ -41,13 +45,58 @@ const SEED_ARRIVAL_US: f64 = 100.0;
 /// Seed time at which the runs end [us].
 const SEED_END_US: f64 = 550.0;
 const SAMPLE_US: f64 = 10.0;
+/// The ensembles' lattice jitter [spacings] (claims.md: at most 0.05 dx per coordinate).
+const ENSEMBLE_JITTER: f64 = 0.05;
+/// The round jet's ring-coalescing area floor [squares of the spacing], `impinging-jet`'s.
+const RING_COALESCING: f64 = 0.3;
 
-/// Spacings of the resolution study [mm]: quick keeps the whole study (36 runs) within a few
-/// minutes on 2 cores; full halves it.
-fn spacings_mm(mode: Mode) -> [f64; 2] {
-    match mode {
-        Mode::Full => [1.0, 0.5],
-        _ => [1.4, 1.0],
+/// The jet's geometry: the round jet in r-z decides the claims (claims.md); the planar slab
+/// (a line load, v1's geometry) runs beside it as a labelled comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum JetGeometry {
+    RoundRz,
+    PlanarSlab,
+}
+
+impl JetGeometry {
+    fn name(self) -> &'static str {
+        match self {
+            JetGeometry::RoundRz => "round-rz",
+            JetGeometry::PlanarSlab => "planar-slab",
+        }
+    }
+
+    /// Spacings of the resolution study, coarse to fine [mm]. The round jet: three, each finer
+    /// by sqrt(2) (claims.md); quick's keep `verify --quick` within 15 minutes on 2 cores
+    /// (README), full's are twice finer. The planar slab keeps v1's two.
+    fn spacings_mm(self, mode: Mode) -> Vec<f64> {
+        let finest = match (self, mode) {
+            (JetGeometry::PlanarSlab, Mode::Full) => return vec![1.0, 0.5],
+            (JetGeometry::PlanarSlab, _) => return vec![1.4, 1.0],
+            (JetGeometry::RoundRz, Mode::Full) => 0.5,
+            (JetGeometry::RoundRz, _) => 1.0,
+        };
+        [2.0, std::f64::consts::SQRT_2, 1.0]
+            .iter()
+            .map(|f| f * finest)
+            .collect()
+    }
+
+    /// The unit of a run's volumes: rings in r-z, per metre of thickness in the plane.
+    fn volume_unit(self) -> &'static str {
+        match self {
+            JetGeometry::RoundRz => "m^3",
+            JetGeometry::PlanarSlab => "m^2 per m",
+        }
+    }
+
+    /// Ensemble members per variant: three seeds of the rock's lattice jitter and flaws for the
+    /// round jet (claims.md), one run of the comparison slab.
+    fn members(self) -> u64 {
+        match self {
+            JetGeometry::RoundRz => 3,
+            JetGeometry::PlanarSlab => 1,
+        }
     }
 }
 
@@ -62,21 +111,35 @@ fn eos_choices(fluid: FluidKind) -> [JetEos; 3] {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Variant {
+    geometry: JetGeometry,
     fluid: FluidKind,
     temperature_k: u32,
     eos: JetEos,
     spacing_mm: f64,
+    /// The ensemble member: the round jet's rock lattice jitter and flaws are drawn with seed
+    /// member + 1.
+    member: u64,
 }
 
 impl Variant {
     fn key(&self) -> String {
         format!(
-            "{}-{}K-{}-{}mm",
+            "{}-{}-{}K-{}-{}mm-m{}",
+            self.geometry.name(),
             self.fluid.name(),
             self.temperature_k,
             self.eos.name(),
-            self.spacing_mm
+            spacing_text(self.spacing_mm),
+            self.member
         )
+    }
+
+    /// Whether `other` is a member of the same ensemble (all but the member alike).
+    fn same_ensemble(&self, other: &Variant) -> bool {
+        Variant {
+            member: other.member,
+            ..*self
+        } == *other
     }
 
     fn scene(&self) -> Result<Scene, String> {
@@ -86,6 +149,20 @@ impl Variant {
         scene.jet.fluid = self.fluid;
         scene.jet.inlet_temperature_k = self.temperature_k as f64;
         scene.jet.eos = self.eos;
+        if self.geometry == JetGeometry::RoundRz {
+            // The fluid numerics `impinging-jet` measured best (its quick gates): the switch.
+            scene.run.dimension = Dimension::Axisymmetric;
+            scene.numerics.viscosity = ViscosityForm::Switch;
+            // Thin rings coalesced: a ring from near the axis thins as 1 / r as it flows out,
+            // and one at r = 24 mm (h = 0.15 dx) was crushed by its heavier neighbours past the
+            // tabulated CO2's range (CO2 320 K, 1 mm). `impinging-jet` measures the option: the
+            // load on the wall within 3 %, 3-6x fewer steps, the wall's pressure integral low.
+            scene.numerics.ring_coalescing = RING_COALESCING;
+            // A member: the rock's lattice jittered and its flaws drawn by the member's seed.
+            scene.rock.lattice_jitter = ENSEMBLE_JITTER;
+            scene.rock.lattice_seed = self.member + 1;
+            scene.rock.flaws.seed = self.member + 1;
+        }
         Ok(scene)
     }
 }
@@ -139,71 +216,102 @@ impl Record {
         })
     }
 
+    /// The fractured volume of claims.md at the end: failed rock outside the boundary zone and
+    /// failed debris [m^3 in r-z, m^2 per m in the plane]; NaN for a stopped run.
+    fn claims_volume(&self) -> f64 {
+        match (&self.error, self.last()) {
+            (None, Some(o)) => o.failed_volume_outside_zone_m3 + o.failed_debris_volume_m3,
+            _ => f64::NAN,
+        }
+    }
+
+    /// The two samples around seed time `t_us` (None outside the run).
+    fn samples_around(&self, t_us: f64) -> Option<[&Observation; 2]> {
+        self.series.windows(2).find_map(|w| {
+            let (t0, t1) = (self.seed_time_us(&w[0]), self.seed_time_us(&w[1]));
+            (t0 <= t_us && t_us <= t1).then_some([&w[0], &w[1]])
+        })
+    }
+
     /// `pick` of the observations at seed time `t_us`, linear between the two samples around
     /// it (None outside the run).
     fn at_seed_time(&self, t_us: f64, pick: fn(&Observation) -> f64) -> Option<f64> {
-        self.series.windows(2).find_map(|w| {
-            let (t0, t1) = (self.seed_time_us(&w[0]), self.seed_time_us(&w[1]));
-            (t0 <= t_us && t_us <= t1).then(|| {
-                let f = (t_us - t0) / (t1 - t0);
-                (1.0 - f) * pick(&w[0]) + f * pick(&w[1])
-            })
-        })
+        let [a, b] = self.samples_around(t_us)?;
+        let (t0, t1) = (self.seed_time_us(a), self.seed_time_us(b));
+        let f = (t_us - t0) / (t1 - t0);
+        Some((1.0 - f) * pick(a) + f * pick(b))
     }
 }
 
-fn sweep_variants(mode: Mode) -> Vec<Variant> {
+/// Every member at every spacing of `geometry` for each (fluid, temperature, EOS), ordered by
+/// EOS, spacing, member and then temperature.
+fn variants(
+    geometry: JetGeometry,
+    fluid: FluidKind,
+    temperatures_k: &[u32],
+    mode: Mode,
+) -> Vec<Variant> {
     let mut out = Vec::new();
-    for eos in eos_choices(FluidKind::Co2) {
-        for spacing_mm in spacings_mm(mode) {
-            for temperature_k in TEMPERATURES_K {
-                out.push(Variant {
-                    fluid: FluidKind::Co2,
-                    temperature_k,
-                    eos,
-                    spacing_mm,
-                });
+    for eos in eos_choices(fluid) {
+        for spacing_mm in geometry.spacings_mm(mode) {
+            for member in 0..geometry.members() {
+                for &temperature_k in temperatures_k {
+                    out.push(Variant {
+                        geometry,
+                        fluid,
+                        temperature_k,
+                        eos,
+                        spacing_mm,
+                        member,
+                    });
+                }
             }
         }
     }
     out
 }
 
-fn at_temperature(fluid: FluidKind, temperature_k: u32, mode: Mode) -> Vec<Variant> {
-    let mut out = Vec::new();
-    for eos in eos_choices(fluid) {
-        for spacing_mm in spacings_mm(mode) {
-            out.push(Variant {
-                fluid,
-                temperature_k,
-                eos,
-                spacing_mm,
-            });
-        }
-    }
-    out
+fn sweep_variants(geometry: JetGeometry, mode: Mode) -> Vec<Variant> {
+    variants(geometry, FluidKind::Co2, &TEMPERATURES_K, mode)
 }
 
-/// Variants (fluid, temperature, EOS) among `records` whose finished runs do not cover every
-/// spacing of the study (two, `spacings_mm`).
+fn at_temperature(
+    geometry: JetGeometry,
+    fluid: FluidKind,
+    temperature_k: u32,
+    mode: Mode,
+) -> Vec<Variant> {
+    variants(geometry, fluid, &[temperature_k], mode)
+}
+
+/// Ensembles (fluid, temperature, EOS, geometry) among `records` whose finished runs do not
+/// cover every spacing and member of the study.
 fn variants_unstudied(records: &[Arc<Record>], mode: Mode) -> usize {
-    let listed = spacings_mm(mode);
-    let mut groups: Vec<(Variant, Vec<f64>)> = Vec::new();
+    let mut groups: Vec<(Variant, Vec<(f64, u64)>)> = Vec::new();
     for r in records {
         let same = |v: &Variant| {
-            v.fluid == r.variant.fluid
+            v.geometry == r.variant.geometry
+                && v.fluid == r.variant.fluid
                 && v.temperature_k == r.variant.temperature_k
                 && v.eos == r.variant.eos
         };
-        let finished = r.error.is_none().then_some(r.variant.spacing_mm);
+        let finished = r
+            .error
+            .is_none()
+            .then_some((r.variant.spacing_mm, r.variant.member));
         match groups.iter_mut().find(|(v, _)| same(v)) {
-            Some((_, spacings)) => spacings.extend(finished),
+            Some((_, done)) => done.extend(finished),
             None => groups.push((r.variant, finished.into_iter().collect())),
         }
     }
     groups
         .iter()
-        .filter(|(_, done)| listed.iter().any(|s| !done.contains(s)))
+        .filter(|(v, done)| {
+            let g = v.geometry;
+            g.spacings_mm(mode)
+                .iter()
+                .any(|&s| (0..g.members()).any(|m| !done.contains(&(s, m))))
+        })
         .count()
 }
 
@@ -234,12 +342,17 @@ fn health(records: &[Arc<Record>], mode: Mode) -> Vec<Metric> {
 /// `runs.csv`: one line per run with its end state, cost and health.
 #[derive(Serialize)]
 struct RunRow {
+    geometry: &'static str,
+    member: u64,
     fluid: &'static str,
     temperature_k: u32,
     eos: &'static str,
     spacing_mm: f64,
     wall_s: f64,
-    fractured_volume_m2: f64,
+    /// The unit of the volumes: m^3 for the round jet (ring volumes), m^2 (per metre of
+    /// thickness) for the planar slab.
+    volume_unit: &'static str,
+    fractured_volume: f64,
     fractured_length_m: f64,
     failed_count: usize,
     debris_count: usize,
@@ -248,9 +361,9 @@ struct RunRow {
     pit_area_m2: f64,
     w_index: f64,
     shape: String,
-    /// The bin-free measures of claims-v2.md (`rockjet::morphology::columns`), reported beside
-    /// the v1 ones that decide today's verdicts (the fractured volume is the failed rock outside
-    /// the boundary zone plus the failed debris).
+    /// The bin-free measures of claims.md (`rockjet::morphology::columns`) that decide the
+    /// verdicts, beside v1's binned ones above (the fractured volume the claims use is the
+    /// failed rock outside the boundary zone plus the failed debris).
     columns_pit_depth_m: f64,
     columns_pit_depth_capped: bool,
     columns_width_surface_m: f64,
@@ -260,8 +373,8 @@ struct RunRow {
     columns_shape: String,
     connected_fractured_length_m: f64,
     connected_fractured_length_resolvable: bool,
-    failed_volume_outside_zone_m2: f64,
-    failed_debris_volume_m2: f64,
+    failed_volume_outside_zone: f64,
+    failed_debris_volume: f64,
     energy_error: f64,
     mass_error: f64,
     stopped: String,
@@ -274,12 +387,15 @@ fn run_rows(records: &[Arc<Record>]) -> Vec<RunRow> {
             let last = r.last();
             let pick = |f: fn(&Observation) -> f64| last.map_or(f64::NAN, f);
             RunRow {
+                geometry: r.variant.geometry.name(),
+                member: r.variant.member,
                 fluid: r.variant.fluid.name(),
                 temperature_k: r.variant.temperature_k,
                 eos: r.variant.eos.name(),
                 spacing_mm: r.variant.spacing_mm,
                 wall_s: r.wall_s,
-                fractured_volume_m2: r.fractured_volume_m2(),
+                volume_unit: r.variant.geometry.volume_unit(),
+                fractured_volume: r.fractured_volume_m2(),
                 fractured_length_m: pick(|o| o.fractured_length_m),
                 failed_count: last.map_or(0, |o| o.failed_count),
                 debris_count: last.map_or(0, |o| o.debris_count),
@@ -306,8 +422,8 @@ fn run_rows(records: &[Arc<Record>]) -> Vec<RunRow> {
                 connected_fractured_length_m: pick(|o| o.connected_fracture.length_m),
                 connected_fractured_length_resolvable: last
                     .is_some_and(|o| o.connected_fracture.resolvable),
-                failed_volume_outside_zone_m2: pick(|o| o.failed_volume_outside_zone_m3),
-                failed_debris_volume_m2: pick(|o| o.failed_debris_volume_m3),
+                failed_volume_outside_zone: pick(|o| o.failed_volume_outside_zone_m3),
+                failed_debris_volume: pick(|o| o.failed_debris_volume_m3),
                 energy_error: r.energy_error,
                 mass_error: r.mass_error,
                 stopped: r.error.clone().unwrap_or_default(),
@@ -317,11 +433,68 @@ fn run_rows(records: &[Arc<Record>]) -> Vec<RunRow> {
 }
 
 fn variant_label(v: &Variant) -> String {
-    format!("{} {}, {} mm", v.fluid.name(), v.eos.name(), v.spacing_mm)
+    format!(
+        "{} {}, {} mm",
+        v.fluid.name(),
+        v.eos.name(),
+        spacing_text(v.spacing_mm)
+    )
+}
+
+/// A spacing [mm] to two decimals, for labels and keys (the round jet's are sqrt(2) apart).
+fn spacing_text(mm: f64) -> String {
+    format!("{}", (mm * 100.0).round() / 100.0)
+}
+
+/// The members of one ensemble: one variant at one spacing, every seed.
+struct Ensemble {
+    variant: Variant,
+    members: Vec<Arc<Record>>,
+}
+
+impl Ensemble {
+    /// `records` grouped into ensembles, in the order of each ensemble's first member.
+    fn group(records: &[Arc<Record>]) -> Vec<Ensemble> {
+        let mut out: Vec<Ensemble> = Vec::new();
+        for r in records {
+            match out.iter_mut().find(|e| e.variant.same_ensemble(&r.variant)) {
+                Some(e) => e.members.push(r.clone()),
+                None => out.push(Ensemble {
+                    variant: r.variant,
+                    members: vec![r.clone()],
+                }),
+            }
+        }
+        out
+    }
+
+    /// Whether every member ran to its end.
+    fn finished(&self) -> bool {
+        self.members.iter().all(|r| r.error.is_none())
+    }
+
+    /// The mean and the sample standard deviation of `pick` over the members (NaN if one
+    /// stopped; a standard deviation of 0 for a single member).
+    fn stats(&self, pick: impl Fn(&Record) -> f64) -> (f64, f64) {
+        if !self.finished() {
+            return (f64::NAN, f64::NAN);
+        }
+        let values: Vec<f64> = self.members.iter().map(|r| pick(r)).collect();
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let variance = if values.len() > 1 {
+            values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
+        } else {
+            0.0
+        };
+        (mean, variance.sqrt())
+    }
 }
 
 #[derive(Serialize, Clone)]
 struct StageFitRow {
+    geometry: &'static str,
+    member: u64,
     eos: &'static str,
     spacing_mm: f64,
     break1_us: f64,
@@ -335,6 +508,16 @@ struct StageFitRow {
     slope3_per_us: f64,
 }
 
+/// The three-stage fit of (seed time [us], failed count) samples, None where it cannot be
+/// fitted (too few samples, or no failure to fit).
+fn stage_fit_of(samples: &[(f64, f64)]) -> Option<StageFit> {
+    let (t, y): (Vec<f64>, Vec<f64>) = samples.iter().copied().unzip();
+    // A count that stays at zero has no stages: its "fit" would place breaks anywhere.
+    y.iter()
+        .any(|&n| n > 0.0)
+        .then(|| three_stage_fit(&t, &y).ok())?
+}
+
 /// The three-stage fit of the failed count against seed time, from the arrival on.
 fn stage_fit_row(r: &Record) -> StageFitRow {
     let samples: Vec<(f64, f64)> = r
@@ -343,10 +526,11 @@ fn stage_fit_row(r: &Record) -> StageFitRow {
         .map(|o| (r.seed_time_us(o), o.failed_count as f64))
         .filter(|&(t, _)| t >= SEED_ARRIVAL_US)
         .collect();
-    let (t, y): (Vec<f64>, Vec<f64>) = samples.into_iter().unzip();
-    let fit = three_stage_fit(&t, &y).ok();
-    let get = |f: &dyn Fn(&rockjet::morphology::StageFit) -> f64| fit.as_ref().map_or(f64::NAN, f);
+    let fit = stage_fit_of(&samples);
+    let get = |f: &dyn Fn(&StageFit) -> f64| fit.as_ref().map_or(f64::NAN, f);
     StageFitRow {
+        geometry: r.variant.geometry.name(),
+        member: r.variant.member,
         eos: r.variant.eos.name(),
         spacing_mm: r.variant.spacing_mm,
         break1_us: get(&|f| f.break_times[0]),
@@ -365,7 +549,7 @@ fn stage_fit_row(r: &Record) -> StageFitRow {
 #[cfg(test)]
 mod synthetic {
     use super::*;
-    use rockjet::morphology::columns::{connected_fracture, measure_columns};
+    use rockjet::morphology::columns::{ColumnPit, FractureReach};
     use rockjet::morphology::{measure_pit, PitMeasures};
 
     /// What a synthetic variant shows at seed time `seed_us` [us].
@@ -376,6 +560,20 @@ mod synthetic {
         pub depth_m: fn(f64) -> f64,
         pub width_m: f64,
         pub w_index: f64,
+    }
+
+    impl Shows {
+        /// A run in which nothing breaks, with the given W-index.
+        pub fn quiet(w_index: f64) -> Self {
+            Self {
+                failed_count: |_| 0.0,
+                volume_m2: 0.0,
+                length_m: 0.0,
+                depth_m: |_| 0.0,
+                width_m: 0.0,
+                w_index,
+            }
+        }
     }
 
     fn pit(depth_m: f64, width_m: f64, w_index: f64) -> PitMeasures {
@@ -403,8 +601,20 @@ mod synthetic {
                     fractured_length_m: shows.length_m,
                     debris_count: 0,
                     pit: pit((shows.depth_m)(seed_us), shows.width_m, shows.w_index),
-                    pit_columns: measure_columns(&[], 1e-3, 4e-3),
-                    connected_fracture: connected_fracture::<2>(&[], &[], 1e-3, 4e-3, 1.0),
+                    pit_columns: ColumnPit {
+                        depth_max_m: (shows.depth_m)(seed_us),
+                        width_surface_m: shows.width_m,
+                        width_surface_capped: false,
+                        width_half_depth_m: f64::NAN,
+                        w_index: shows.w_index,
+                        shape: PitShape::of((shows.depth_m)(seed_us), shows.w_index),
+                        resolvable: true,
+                        capped: false,
+                    },
+                    connected_fracture: FractureReach {
+                        length_m: shows.length_m,
+                        resolvable: true,
+                    },
                     failed_volume_outside_zone_m3: shows.volume_m2,
                     failed_debris_volume_m3: 0.0,
                     kinetic_energy_j: 0.0,
@@ -437,16 +647,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_variant_missing_a_spacing_is_unstudied() {
-        let shows = Shows {
-            failed_count: |_| 0.0,
-            volume_m2: 0.0,
-            length_m: 0.0,
-            depth_m: |_| 0.0,
-            width_m: 0.0,
-            w_index: 1.0,
-        };
-        let variants = at_temperature(FluidKind::Water, 330, Mode::Quick);
+    fn a_variant_missing_a_spacing_or_a_member_is_unstudied() {
+        let shows = Shows::quiet(1.0);
+        let variants = at_temperature(JetGeometry::RoundRz, FluidKind::Water, 330, Mode::Quick);
+        // Three EOS choices, three spacings, three members.
+        assert_eq!(variants.len(), 27);
         let records: Vec<Arc<Record>> = variants.iter().map(|&v| record(v, &shows)).collect();
         assert_eq!(variants_unstudied(&records, Mode::Quick), 0);
         let mut stopped = (*records[1]).clone();
@@ -454,7 +659,31 @@ mod tests {
         let mut with_stop = records.clone();
         with_stop[1] = Arc::new(stopped);
         assert_eq!(variants_unstudied(&with_stop, Mode::Quick), 1);
-        // One spacing of a variant never run at all.
+        // One member of a variant never run at all.
         assert_eq!(variants_unstudied(&records[1..], Mode::Quick), 1);
+    }
+
+    #[test]
+    fn the_round_jets_spacings_are_three_each_finer_by_sqrt_2() {
+        for mode in [Mode::Quick, Mode::Full] {
+            let spacings = JetGeometry::RoundRz.spacings_mm(mode);
+            assert_eq!(spacings.len(), 3);
+            for pair in spacings.windows(2) {
+                assert!((pair[0] / pair[1] - std::f64::consts::SQRT_2).abs() < 1e-12);
+            }
+        }
+        assert_eq!(spacing_text(std::f64::consts::SQRT_2), "1.41");
+    }
+
+    #[test]
+    fn an_ensembles_noise_is_its_members_sample_standard_deviation() {
+        let shows = Shows::quiet(1.0);
+        let variants = at_temperature(JetGeometry::RoundRz, FluidKind::Co2, 340, Mode::Quick);
+        let records: Vec<Arc<Record>> = variants.iter().map(|&v| record(v, &shows)).collect();
+        let ensembles = Ensemble::group(&records);
+        assert_eq!(ensembles.len(), 9);
+        // Members 0, 1, 2 read 0, 1, 2: mean 1, sample standard deviation 1.
+        let (mean, s) = ensembles[0].stats(|r| r.variant.member as f64);
+        assert_eq!((mean, s), (1.0, 1.0));
     }
 }

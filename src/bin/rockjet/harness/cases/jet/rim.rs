@@ -11,7 +11,7 @@
 //! of the full circle and gives the relative amplitudes of modes 1-7. `rim_modes.csv` holds
 //! them every 50 us and at the run's end, `rim_sectors.csv` the sector radii at the end.
 //! The plum-blossom claim needs k >= 3 with amplitude >= 0.1 at three resolutions
-//! (`verification/claims-v2.md`); one coarse resolution decides nothing, and the case says so.
+//! (`verification/claims.md`); one coarse resolution decides nothing, and the case says so.
 //!
 //! Gates: solver health only, as the other jet cases (runs that stop, the energy budget, the
 //! mass bookkeeping).

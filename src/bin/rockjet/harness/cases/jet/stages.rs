@@ -14,11 +14,15 @@ impl Case for JetDamageStages {
         "CO2 jet at 340 K, 60 MPa: failed count against time with the three-stage fit, pit depth and width, probe stresses (seed Figs. 6-9)"
     }
     fn run(&self, ctx: &CaseContext) -> Result<Vec<Metric>, HarnessError> {
-        let records = self
-            .0
-            .records(&at_temperature(FluidKind::Co2, 340, ctx.mode));
+        let records = self.0.records(&at_temperature(
+            JetGeometry::RoundRz,
+            FluidKind::Co2,
+            340,
+            ctx.mode,
+        ));
         #[derive(Serialize)]
         struct Row {
+            member: u64,
             eos: &'static str,
             spacing_mm: f64,
             seed_time_us: f64,
@@ -36,12 +40,13 @@ impl Case for JetDamageStages {
                 |o: &Observation, k: usize| o.probe_stress_pa.get(k).copied().unwrap_or(f64::NAN);
             for o in &r.series {
                 rows.push(Row {
+                    member: r.variant.member,
                     eos: r.variant.eos.name(),
                     spacing_mm: r.variant.spacing_mm,
                     seed_time_us: r.seed_time_us(o),
                     failed_count: o.failed_count,
-                    pit_depth_m: o.pit.depth_max_m,
-                    pit_width_m: o.pit.width_surface_m,
+                    pit_depth_m: o.pit_columns.depth_max_m,
+                    pit_width_m: o.pit_columns.width_surface_m,
                     probe_a_pa: probe(o, 0),
                     probe_b_pa: probe(o, 1),
                     probe_c_pa: probe(o, 2),
@@ -61,7 +66,11 @@ impl Case for JetDamageStages {
                     .iter()
                     .filter(|r| r.error.is_none())
                     .map(|r| Series {
-                        label: variant_label(&r.variant),
+                        label: format!(
+                            "{}, member {}",
+                            variant_label(&r.variant),
+                            r.variant.member
+                        ),
                         points: r
                             .series
                             .iter()
@@ -75,21 +84,21 @@ impl Case for JetDamageStages {
         };
         plot(
             "failed_count.png",
-            "Failed rock particles against seed time, CO2 340 K",
+            "Round jet (r-z): failed rock particles against seed time, CO2 340 K",
             "failed particles [count]",
             &|o| o.failed_count as f64,
         )?;
         plot(
             "pit_depth.png",
-            "Pit depth against seed time, CO2 340 K (seed: 13.6 mm at 240 us)",
+            "Round jet (r-z): pit depth against seed time, CO2 340 K (seed: 13.6 mm at 240 us)",
             "pit depth [mm]",
-            &|o| o.pit.depth_max_m * 1e3,
+            &|o| o.pit_columns.depth_max_m * 1e3,
         )?;
         plot(
             "pit_width.png",
-            "Pit width at the surface against seed time, CO2 340 K (seed: 6 mm at 240 us)",
+            "Round jet (r-z): pit width at the surface against seed time, CO2 340 K (seed: 6 mm at 240 us)",
             "pit width [mm]",
-            &|o| o.pit.width_surface_m * 1e3,
+            &|o| o.pit_columns.width_surface_m * 1e3,
         )?;
         for (k, name) in ["A", "B", "C"].iter().enumerate() {
             plot(
@@ -99,9 +108,13 @@ impl Case for JetDamageStages {
                 &|o| o.probe_stress_pa.get(k).copied().unwrap_or(f64::NAN) * 1e-6,
             )?;
         }
-        // Full mode: the damage's growth, one frame per observation (10 us), per run.
+        // Full mode: the damage's growth, one frame per observation (10 us), per run of the
+        // first member.
         if ctx.mode == Mode::Full {
-            for r in records.iter().filter(|r| !r.frames.is_empty()) {
+            for r in records
+                .iter()
+                .filter(|r| !r.frames.is_empty() && r.variant.member == 0)
+            {
                 let frames: Vec<FieldPlot> = r
                     .frames
                     .iter()
@@ -109,9 +122,10 @@ impl Case for JetDamageStages {
                     .map(|(slice, o)| damage_map(slice, o.time_s))
                     .collect();
                 let name = format!(
-                    "damage_{}_{}mm.gif",
+                    "damage_{}_{}mm_m{}.gif",
                     r.variant.eos.name(),
-                    r.variant.spacing_mm
+                    spacing_text(r.variant.spacing_mm),
+                    r.variant.member
                 );
                 write_animation(&ctx.dir.join(name), &frames, 200)?;
             }

@@ -10,27 +10,42 @@ impl Case for JetTemperatureSweep {
         "jet-temperature-sweep"
     }
     fn summary(&self) -> &'static str {
-        "CO2 jets at 320-360 K, 60 MPa: fractured volume and length against T for each jet EOS at two resolutions (seed Figs. 4-5)"
+        "CO2 jets at 320-360 K, 60 MPa: fractured volume and length against T for each jet EOS, round jet at three resolutions with ensembles, planar slab beside it (seed Figs. 4-5)"
     }
     fn run(&self, ctx: &CaseContext) -> Result<Vec<Metric>, HarnessError> {
-        let records = self.0.records(&sweep_variants(ctx.mode));
-        write_csv(&ctx.dir.join("runs.csv"), &run_rows(&records))?;
-        let groups: Vec<Vec<&Arc<Record>>> = records
-            .chunks(TEMPERATURES_K.len())
-            .map(|c| c.iter().collect())
-            .collect();
+        let round = self
+            .0
+            .records(&sweep_variants(JetGeometry::RoundRz, ctx.mode));
+        let planar = self
+            .0
+            .records(&sweep_variants(JetGeometry::PlanarSlab, ctx.mode));
+        let all: Vec<Arc<Record>> = round.iter().chain(&planar).cloned().collect();
+        write_csv(&ctx.dir.join("runs.csv"), &run_rows(&all))?;
+        // One series per (EOS, spacing) of the round jet: the ensemble means over temperature.
+        let ensembles = Ensemble::group(&round);
+        let mut series_of: Vec<(Variant, Vec<&Ensemble>)> = Vec::new();
+        for e in &ensembles {
+            let same = |v: &Variant| v.eos == e.variant.eos && v.spacing_mm == e.variant.spacing_mm;
+            match series_of.iter_mut().find(|(v, _)| same(v)) {
+                Some((_, list)) => list.push(e),
+                None => series_of.push((e.variant, vec![e])),
+            }
+        }
         for (file, title, y_label, pick) in [
             (
                 "volume.png",
-                "Fractured volume at seed time 550 us against inlet temperature",
-                "fractured volume [mm^2 per mm]",
-                (|r: &Record| r.fractured_volume_m2() * 1e6) as fn(&Record) -> f64,
+                "Round jet (r-z): fractured volume at seed time 550 us against inlet temperature (ensemble means)",
+                "fractured volume [mm^3]",
+                (|r: &Record| r.claims_volume() * 1e9) as fn(&Record) -> f64,
             ),
             (
                 "length.png",
-                "Fractured length at seed time 550 us against inlet temperature",
+                "Round jet (r-z): fractured length at seed time 550 us against inlet temperature (ensemble means)",
                 "fractured length [mm]",
-                |r: &Record| r.last().map_or(f64::NAN, |o| o.fractured_length_m * 1e3),
+                |r: &Record| {
+                    r.last()
+                        .map_or(f64::NAN, |o| o.connected_fracture.length_m * 1e3)
+                },
             ),
         ] {
             LinePlot {
@@ -38,14 +53,14 @@ impl Case for JetTemperatureSweep {
                 x_label: "inlet temperature [K]",
                 y_label,
                 log_y: false,
-                series: groups
+                series: series_of
                     .iter()
-                    .map(|g| Series {
-                        label: variant_label(&g[0].variant),
-                        points: g
+                    .map(|(v, list)| Series {
+                        label: variant_label(v),
+                        points: list
                             .iter()
-                            .filter(|r| r.error.is_none())
-                            .map(|r| (r.variant.temperature_k as f64, pick(r)))
+                            .filter(|e| e.finished())
+                            .map(|e| (e.variant.temperature_k as f64, e.stats(pick).0))
                             .collect(),
                         dashed: false,
                     })
@@ -53,43 +68,44 @@ impl Case for JetTemperatureSweep {
             }
             .write(&ctx.dir.join(file))?;
         }
-        speed_accuracy(ctx, &records)?;
-        Ok(health(&records, ctx.mode))
+        speed_accuracy(ctx, &round)?;
+        Ok(health(&all, ctx.mode))
     }
 }
 
-/// `speed_accuracy.csv` and `.png`: each metric at 340 K against the run's wall time, per EOS
-/// choice, one point per resolution.
+/// `speed_accuracy.csv` and `.png`: each metric of the round jet at 340 K (ensemble means)
+/// against the run's wall time, per EOS choice, one point per resolution.
 fn speed_accuracy(ctx: &CaseContext, records: &[Arc<Record>]) -> Result<(), HarnessError> {
     #[derive(Serialize)]
     struct Row {
         eos: &'static str,
         spacing_mm: f64,
         wall_s: f64,
-        fractured_volume_m2: f64,
+        fractured_volume_m3: f64,
         fractured_length_m: f64,
         pit_depth_m: f64,
     }
-    let at_340: Vec<&Arc<Record>> = records
+    let rows: Vec<Row> = Ensemble::group(records)
         .iter()
-        .filter(|r| r.variant.temperature_k == 340 && r.error.is_none())
-        .collect();
-    let rows: Vec<Row> = at_340
-        .iter()
-        .map(|r| Row {
-            eos: r.variant.eos.name(),
-            spacing_mm: r.variant.spacing_mm,
-            wall_s: r.wall_s,
-            fractured_volume_m2: r.fractured_volume_m2(),
-            fractured_length_m: r.last().map_or(f64::NAN, |o| o.fractured_length_m),
-            pit_depth_m: r.last().map_or(f64::NAN, |o| o.pit.depth_max_m),
+        .filter(|e| e.variant.temperature_k == 340 && e.finished())
+        .map(|e| Row {
+            eos: e.variant.eos.name(),
+            spacing_mm: e.variant.spacing_mm,
+            wall_s: e.stats(|r| r.wall_s).0,
+            fractured_volume_m3: e.stats(Record::claims_volume).0,
+            fractured_length_m: e
+                .stats(|r| r.last().map_or(f64::NAN, |o| o.connected_fracture.length_m))
+                .0,
+            pit_depth_m: e
+                .stats(|r| r.last().map_or(f64::NAN, |o| o.pit_columns.depth_max_m))
+                .0,
         })
         .collect();
     write_csv(&ctx.dir.join("speed_accuracy.csv"), &rows)?;
     LinePlot {
-        title: "CO2 at 340 K: fractured volume against wall time (one point per resolution)",
+        title: "Round jet, CO2 at 340 K: fractured volume against wall time (one point per resolution)",
         x_label: "wall time of the run [s]",
-        y_label: "fractured volume [mm^2 per mm]",
+        y_label: "fractured volume [mm^3]",
         log_y: false,
         series: eos_choices(FluidKind::Co2)
             .iter()
@@ -98,7 +114,7 @@ fn speed_accuracy(ctx: &CaseContext, records: &[Arc<Record>]) -> Result<(), Harn
                 points: rows
                     .iter()
                     .filter(|r| r.eos == eos.name())
-                    .map(|r| (r.wall_s, r.fractured_volume_m2 * 1e6))
+                    .map(|r| (r.wall_s, r.fractured_volume_m3 * 1e9))
                     .collect(),
                 dashed: false,
             })

@@ -12,12 +12,18 @@ impl Case for JetScco2VsWater {
         "CO2 and water jets at 330 K, 60 MPa: pit profiles side by side, W-index of each, volume ratio (seed Fig. 2)"
     }
     fn run(&self, ctx: &CaseContext) -> Result<Vec<Metric>, HarnessError> {
-        let mut variants = at_temperature(FluidKind::Co2, 330, ctx.mode);
-        variants.extend(at_temperature(FluidKind::Water, 330, ctx.mode));
+        let mut variants = Vec::new();
+        for geometry in [JetGeometry::RoundRz, JetGeometry::PlanarSlab] {
+            for fluid in [FluidKind::Co2, FluidKind::Water] {
+                variants.extend(at_temperature(geometry, fluid, 330, ctx.mode));
+            }
+        }
         let records = self.0.records(&variants);
         write_csv(&ctx.dir.join("runs.csv"), &run_rows(&records))?;
         #[derive(Serialize)]
         struct ProfileRow {
+            geometry: &'static str,
+            member: u64,
             fluid: &'static str,
             eos: &'static str,
             spacing_mm: f64,
@@ -28,6 +34,8 @@ impl Case for JetScco2VsWater {
             .iter()
             .flat_map(|r| {
                 r.profile.iter().map(|&(r_m, depth_m)| ProfileRow {
+                    geometry: r.variant.geometry.name(),
+                    member: r.variant.member,
                     fluid: r.variant.fluid.name(),
                     eos: r.variant.eos.name(),
                     spacing_mm: r.variant.spacing_mm,
@@ -37,15 +45,25 @@ impl Case for JetScco2VsWater {
             })
             .collect();
         write_csv(&ctx.dir.join("profiles.csv"), &rows)?;
-        let finest = spacings_mm(ctx.mode)[1];
+        let round = JetGeometry::RoundRz;
+        let finest = round
+            .spacings_mm(ctx.mode)
+            .last()
+            .copied()
+            .unwrap_or(f64::NAN);
         LinePlot {
-            title: "Pit profiles at seed time 550 us, 330 K (finest resolution; mirrored)",
-            x_label: "x [mm]",
+            title: "Round jet (r-z): pit profiles at seed time 550 us, 330 K (finest resolution, first member; mirrored)",
+            x_label: "r [mm]",
             y_label: "pit depth [mm] (negative down)",
             log_y: false,
             series: records
                 .iter()
-                .filter(|r| r.variant.spacing_mm == finest && r.error.is_none())
+                .filter(|r| {
+                    r.variant.geometry == round
+                        && r.variant.spacing_mm == finest
+                        && r.variant.member == 0
+                        && r.error.is_none()
+                })
                 .map(|r| Series {
                     label: variant_label(&r.variant),
                     points: r

@@ -86,7 +86,10 @@
 //! continuity and of the deviator is the continuum v_r / r, the force's and the energy's
 //! N v_r / r, which differ in the two innermost rings only (N = 0.45, 0.96): the continuum rate
 //! keeps the divergence right to the axis, the factor N a uniform state at rest, and the energy
-//! carries the force's N so that it stays exact. With the kernel-gradient correction switched
+//! carries the force's N so that it stays exact. Where N = 0 (an isolated ring, above) the
+//! continuity has no hoop rate either, so the work balance's remainder there is the deviator's,
+//! -(m / rho) S_tt v_r / r. The rule is a step: a ring with one neighbour grazing its kernel
+//! (N just above 0) keeps the full hoop rate while its force carries N of it. With the kernel-gradient correction switched
 //! on, the solid's corrected L is no longer the (A3) conjugate; conservation holds still.
 //!
 //! What holds exactly: the z-momentum sum_i m_i v_z,i (the pair forces are antisymmetric, the

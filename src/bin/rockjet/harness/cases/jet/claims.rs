@@ -175,9 +175,16 @@ fn verdict(tests: &[Test]) -> (&'static str, bool) {
 }
 
 /// A family's verdict from its choices' verdicts: a decided verdict needs every choice to reach
-/// it; two choices decided apart are `inconclusive (EOS)`; otherwise the first choice's
-/// inconclusive verdict stands.
+/// it; two choices decided apart are `inconclusive (EOS)`; otherwise the choices' undecided
+/// verdict that comes first in [`verdict`]'s order (not run, not resolvable, noise,
+/// unconverged) stands, whatever the choices' order.
 fn family_verdict(verdicts: &[&'static str]) -> &'static str {
+    const ORDER: [&str; 4] = [
+        "inconclusive (not run)",
+        "inconclusive (not resolvable)",
+        "inconclusive (noise)",
+        "inconclusive (unconverged)",
+    ];
     let decided = |v: &&str| matches!(*v, "reproduced" | "not reproduced");
     if verdicts.windows(2).all(|w| w[0] == w[1]) {
         verdicts
@@ -187,10 +194,9 @@ fn family_verdict(verdicts: &[&'static str]) -> &'static str {
     } else if verdicts.iter().all(decided) {
         "inconclusive (EOS)"
     } else {
-        verdicts
-            .iter()
-            .copied()
-            .find(|v| !decided(v))
+        ORDER
+            .into_iter()
+            .find(|o| verdicts.contains(o))
             .unwrap_or("inconclusive (EOS)")
     }
 }
@@ -297,7 +303,7 @@ pub(super) fn flank_share(w_index: f64) -> f64 {
 fn shape_tests(records: &[Arc<Record>], effect: fn(f64) -> f64) -> Vec<ChoiceTests> {
     per_ensemble(records, |e| {
         let (w, s) = e.stats(|r| flank_share(at_end(r, |o| o.pit_columns.w_index)));
-        let resolvable = every_end(e, |o| o.pit_columns.resolvable);
+        let resolvable = every_end(e, |o| o.pit_columns.resolvable && !o.pit_columns.capped);
         let spacing = e.variant.spacing_mm;
         Test::by_margin(spacing, e.finished(), resolvable, w, effect(w), s)
     })
@@ -394,7 +400,9 @@ fn peak_test(
             (f64::INFINITY, 0.0),
             |best, d| if d.0 < best.0 { d } else { best },
         );
-    let resolvable = at.iter().all(|e| every_end(e, resolvable));
+    // A measure missing at one temperature leaves the peak undecidable.
+    let measured = others.iter().all(|(d, n)| d.is_finite() && n.is_finite());
+    let resolvable = measured && at.iter().all(|e| every_end(e, resolvable));
     let mut test = Test::by_margin(spacing_mm, ran, resolvable, effect, effect, noise);
     if matches!(
         test.outcome,
@@ -458,11 +466,16 @@ fn stage_test(e: &Ensemble) -> Test {
     } else {
         Outcome::Noise
     };
+    if !middle_steepest {
+        // Decided by the slopes, which no change of the break distance undoes: the
+        // convergence rule's change is measured against an unbounded effect.
+        test.effect = f64::NEG_INFINITY;
+    }
     test
 }
 
 /// The members' mean failed count against seed time, from the arrival on (members share
-/// their sample times: the same scene but for the flaws).
+/// their sample times: the same scene but for the seed of the rock's jitter and flaws).
 fn mean_failed_count(e: &Ensemble) -> Vec<(f64, f64)> {
     let first = &e.members[0];
     first
@@ -1066,6 +1079,13 @@ mod tests {
             "inconclusive (noise)"
         );
         assert_eq!(family_verdict(&["not reproduced"]), "not reproduced");
+        // The more severe undecided verdict, in either order.
+        for pair in [
+            ["inconclusive (noise)", "inconclusive (not run)"],
+            ["inconclusive (not run)", "inconclusive (noise)"],
+        ] {
+            assert_eq!(family_verdict(&pair), "inconclusive (not run)");
+        }
     }
 
     #[test]

@@ -2,8 +2,8 @@
 //! `jet-scco2-vs-water`, `jet-damage-stages`, `jet-rim-3d`, and `seed-claims`, which writes
 //! `claims.csv` by the rules of `verification/claims.md`.
 //!
-//! Every case runs 2-D scenes built from `scenes/co2-2d-quick.toml` (the seed's block, jet and
-//! nozzle) for each variant: geometry, fluid, inlet temperature, jet EOS choice, spacing and
+//! The cases but `jet-rim-3d` (the whole 3-D block, `rim`) run 2-D scenes built from
+//! `scenes/co2-2d-quick.toml` (the seed's block, jet and nozzle) for each variant: geometry, fluid, inlet temperature, jet EOS choice, spacing and
 //! ensemble member. The round jet in r-z ([`JetGeometry::RoundRz`], with the fluids' viscosity
 //! switch) decides the claims at three spacings with three seeds each (lattice jitter and flaws); the planar slab
 //! (v1's geometry and numerics, one member at two spacings) runs beside it as a labelled
@@ -208,12 +208,16 @@ impl Record {
         self.series.last()
     }
 
-    /// Fractured volume at the end: failed rock present plus rock gone as debris [m^2].
-    fn fractured_volume_m2(&self) -> f64 {
+    /// v1's fractured volume at the end: failed rock present (the boundary zone included) plus
+    /// rock gone as debris [m^2 per m in the plane: a debris particle counts dx^2; m^3 in r-z,
+    /// where a debris ring counts the failed debris volume, its ring's m / rho0].
+    fn v1_fractured_volume(&self) -> f64 {
         let dx = self.variant.spacing_mm * 1e-3;
-        self.last().map_or(f64::NAN, |o| {
-            o.failed_volume_m3 + o.debris_count as f64 * dx * dx
-        })
+        self.last()
+            .map_or(f64::NAN, |o| match self.variant.geometry {
+                JetGeometry::PlanarSlab => o.failed_volume_m3 + o.debris_count as f64 * dx * dx,
+                JetGeometry::RoundRz => o.failed_volume_m3 + o.failed_debris_volume_m3,
+            })
     }
 
     /// The fractured volume of claims.md at the end: failed rock outside the boundary zone and
@@ -395,7 +399,7 @@ fn run_rows(records: &[Arc<Record>]) -> Vec<RunRow> {
                 spacing_mm: r.variant.spacing_mm,
                 wall_s: r.wall_s,
                 volume_unit: r.variant.geometry.volume_unit(),
-                fractured_volume: r.fractured_volume_m2(),
+                fractured_volume: r.v1_fractured_volume(),
                 fractured_length_m: pick(|o| o.fractured_length_m),
                 failed_count: last.map_or(0, |o| o.failed_count),
                 debris_count: last.map_or(0, |o| o.debris_count),

@@ -1,5 +1,6 @@
 //! `jet-damage-stages`: the failed count of CO2 at 340 K against seed time, with its
-//! three-stage fit; in full mode an animation of each run's damage (`damage_<eos>_<dx>mm.gif`).
+//! three-stage fit; in full mode an animation of the first member's damage per EOS and spacing
+//! (`damage_<eos>_<dx>mm_m0.gif`).
 
 use super::*;
 use crate::io::plot::{damage_map, write_animation, FieldPlot};

@@ -99,6 +99,19 @@ pub(super) enum Outcome {
     NotRun,
 }
 
+impl Outcome {
+    /// The outcome as `claims.csv` and the figures' CSVs write it.
+    pub(super) fn text(self) -> &'static str {
+        match self {
+            Outcome::Holds => "holds",
+            Outcome::Fails => "fails",
+            Outcome::Noise => "within noise",
+            Outcome::NotResolvable => "not resolvable",
+            Outcome::NotRun => "not run",
+        }
+    }
+}
+
 /// A claim's test at one spacing, on ensemble means.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Test {
@@ -434,8 +447,13 @@ fn stage_test(e: &Ensemble) -> Test {
     let curve = mean_failed_count(e);
     let failed = curve.iter().any(|&(_, n)| n > 0.0);
     let fit = stage_fit_of(&curve).filter(|_| failed);
-    let (_, s1) = e.stats(|r| stage_fit_row(r).break1_us);
-    let (_, s2) = e.stats(|r| stage_fit_row(r).break2_us);
+    // Each member's own fit once, for the spread of both breaks.
+    let fits: Vec<StageFitRow> = e.members.iter().map(|r| stage_fit_row(r)).collect();
+    let spread_of = |pick: fn(&StageFitRow) -> f64| {
+        let breaks: Vec<f64> = fits.iter().map(pick).collect();
+        sample_stats(&breaks).1
+    };
+    let (s1, s2) = (spread_of(|f| f.break1_us), spread_of(|f| f.break2_us));
     // NaN (a member without a fit) must survive: f64::max would drop it.
     let spread = if s1.is_nan() || s2.is_nan() {
         f64::NAN
@@ -621,16 +639,6 @@ fn in_family<'a>(claim: &'a Claim, family: &str) -> Vec<&'a ChoiceTests> {
         .collect()
 }
 
-fn outcome_text(o: Outcome) -> &'static str {
-    match o {
-        Outcome::Holds => "holds",
-        Outcome::Fails => "fails",
-        Outcome::Noise => "within noise",
-        Outcome::NotResolvable => "not resolvable",
-        Outcome::NotRun => "not run",
-    }
-}
-
 /// The rows of one claim for one geometry: one per family.
 fn claim_rows(claim: &Claim, geometry: JetGeometry, spacings: &[f64]) -> Vec<ClaimRow> {
     FAMILIES
@@ -654,7 +662,7 @@ fn claim_rows(claim: &Claim, geometry: JetGeometry, spacings: &[f64]) -> Vec<Cla
                                 spacing_text(t.spacing_mm),
                                 t.quantity,
                                 t.noise,
-                                outcome_text(t.outcome)
+                                t.outcome.text()
                             )
                         })
                         .collect::<Vec<_>>()

@@ -3,7 +3,7 @@
 //! the seed's value or the claim's threshold; written by `seed-claims` as `claim_<name>.png`
 //! and `.csv`. The plum-blossom claim has its own case (`jet-rim-3d`) and no figure here.
 
-use super::claims::{flank_share, Claim, Outcome};
+use super::claims::{flank_share, Claim};
 use super::*;
 use rockjet::morphology::{V_THRESHOLD, W_THRESHOLD};
 use std::path::Path;
@@ -50,16 +50,6 @@ fn figure_of(claim: &str) -> Option<(&'static str, Vec<(&'static str, f64)>)> {
     })
 }
 
-fn outcome_name(o: Outcome) -> &'static str {
-    match o {
-        Outcome::Holds => "holds",
-        Outcome::Fails => "fails",
-        Outcome::Noise => "noise",
-        Outcome::NotResolvable => "not resolvable",
-        Outcome::NotRun => "not run",
-    }
-}
-
 /// Writes every claim's figure into `dir`.
 pub(super) fn write_figures(claims: &[Claim], dir: &Path) -> Result<(), HarnessError> {
     for claim in claims {
@@ -75,7 +65,7 @@ pub(super) fn write_figures(claims: &[Claim], dir: &Path) -> Result<(), HarnessE
                     spacing_mm: t.spacing_mm,
                     value: t.quantity,
                     noise: t.noise,
-                    outcome: outcome_name(t.outcome),
+                    outcome: t.outcome.text(),
                 })
             })
             .collect();

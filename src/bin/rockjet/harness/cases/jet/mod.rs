@@ -484,15 +484,20 @@ impl Ensemble {
             return (f64::NAN, f64::NAN);
         }
         let values: Vec<f64> = self.members.iter().map(|r| pick(r)).collect();
-        let n = values.len() as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        let variance = if values.len() > 1 {
-            values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
-        } else {
-            0.0
-        };
-        (mean, variance.sqrt())
+        sample_stats(&values)
     }
+}
+
+/// The mean and the sample standard deviation of `values` (0 for a single value).
+fn sample_stats(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let variance = if values.len() > 1 {
+        values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    (mean, variance.sqrt())
 }
 
 #[derive(Serialize, Clone)]

@@ -105,3 +105,62 @@ fn water_hammer_on_an_elastic_block_matches_the_two_media_solution() {
         "exact {exact} acoustic {acoustic}"
     );
 }
+
+/// The seed's CO2 jet (fitted Grüneisen, 60 MPa and 330 K at the inlet, radius 4 mm) on the HJC
+/// block at 1 mm, in `dimension`, run to 5 us: the mean axial stress -sigma_zz of the rock's top
+/// row and of the row below it, over the rings or columns within 3 mm of the axis [Pa].
+fn top_rows_axial_stress(dimension: &str) -> (f64, f64) {
+    use rockjet::scene::{JetRun, Scene};
+    let text = format!(
+        "[run]\nname = \"top-row\"\ndimension = {dimension}\nspacing_mm = 1.0\n\
+         end_time_us = 5.0\noutput_interval_us = 5.0\n\n\
+         [rock]\nwidth_mm = 24.0\ndepth_mm = 12.0\n\n\
+         [jet]\nfluid = \"co2\"\ninlet_pressure_mpa = 60.0\ninlet_temperature_k = 330.0\n\
+         radius_mm = 4.0\nstandoff_mm = 2.0\neos = \"gruneisen-fitted\"\n"
+    );
+    let resolved = Scene::from_toml(&text).unwrap().resolve().unwrap();
+    let mut run = JetRun::<2>::new(&resolved).unwrap();
+    run.advance_to(resolved.end_time_s, |_| {}).unwrap();
+    let p = &run.sim.particles;
+    let dx = 1e-3;
+    let row_mean = |row: f64| {
+        let stresses: Vec<f64> = (0..p.len())
+            .filter(|&i| {
+                let x = p.position_m[i];
+                p.material[i] == rockjet::scene::ROCK
+                    && x[0].abs() < 3e-3
+                    && (-(row + 1.0) * dx..-row * dx).contains(&x[1])
+            })
+            .map(|i| p.pressure_pa[i] - p.deviator_pa[i][(1, 1)])
+            .collect();
+        assert!(
+            stresses.len() >= 3,
+            "row {row}: {} particles",
+            stresses.len()
+        );
+        stresses.iter().sum::<f64>() / stresses.len() as f64
+    };
+    (row_mean(0.0), row_mean(1.0))
+}
+
+/// The rock's top row carries the jet's load as the row below it does (traction continuity:
+/// the load changes over the impact's few microseconds, a row is crossed in a quarter of one),
+/// in the plane and in r-z. Rule, set before its first run: the top row's mean within 25 % of
+/// the second row's. A solid whose continuity counted the fluid's neighbours by their mass (the
+/// plane's rule until 2026-12-24) read 179 against 68 MPa in the plane at 5 us: its top row was
+/// compressed by the fluid's motion, not its own, and failed first (the 3-D block's early
+/// failure that r-z did not show).
+#[test]
+fn a_jet_loads_the_rock_s_top_row_as_the_row_below_it() {
+    for dimension in ["2", "\"axisymmetric\""] {
+        let (top, second) = top_rows_axial_stress(dimension);
+        assert!(
+            second > 20e6,
+            "{dimension}: the second row carries {second} Pa"
+        );
+        assert!(
+            (top / second - 1.0).abs() < 0.25,
+            "{dimension}: top row {top} Pa against {second} Pa below it"
+        );
+    }
+}

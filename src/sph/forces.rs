@@ -15,7 +15,13 @@
 //! keep that form on the areal density (F0, F2), and every other pair takes the volume form
 //! with its one-sided stress power (A0, A3); the viscosity and the artificial stress keep the
 //! pair-symmetric form. The continuity there depends on the particle: a fluid's is (F1), over
-//! all neighbours, and a solid's (A2), over those of its own material.
+//! all neighbours, and a solid's (A2), over those of its own material. Across two materials the
+//! plane takes the same rules (since 2026-12-24): a fluid counts a neighbour of another material
+//! by rho_i m_j / rho_j (Colagrossi & Landrini's multiphase form), a solid not at all. Counted by
+//! its mass, the jet arriving at 318 m/s compressed the HJC rock's top row by the fluid's motion,
+//! not the rock's own, and HJC's compaction kept it: in the plane and the 3-D block the top row
+//! stood at 2.6 times the axial stress of the row below it at 5 us and failed first, where r-z,
+//! with these rules already, loaded both rows alike (`tests/contact.rs`).
 //! Pi_ij is Monaghan's viscosity (alpha, beta) with alpha_ij the mean of the two particles'
 //! alphas (the fixed `viscosity_alpha`, or the switch's, `super::viscosity_switch`) and beta
 //! scaled with it; W_ij uses h_ij = (h_i + h_j)/2.
@@ -556,23 +562,24 @@ fn add_side<const D: usize, const AXI: bool, const OPTIONAL: bool, M: MomentSum<
     let rho_j = p_j.density_kg_m3;
     let area_j = p_j.volume_m3;
     let same_body = pair.same_material && !pair.crack_face;
-    // The continuity sum_j m_j v_ij . grad W; in r-z (F1) and (A2): a neighbour of the same
-    // material by m_j / (2 pi r_i) for a fluid i, m_j / (2 pi |r_j|) for a solid i, one of
-    // another material by rho_i A_j for a fluid i and not at all for a solid i, one across a
-    // crack face by rho_i A_j (the hoop rate is added per particle). A crack face counts while it closes or while i is still compressed (so a
+    // The continuity sum_j m_j v_ij . grad W. In every geometry a neighbour of another material
+    // counts by rho_i A_j (A_j = m_j / eta_j, the volume in the plane) for a fluid i and not at
+    // all for a solid i, one across a crack face by rho_i A_j; a neighbour of the same material
+    // by m_j in the plane and in r-z (F1, A2) by m_j / (2 pi r_i) for a fluid i, m_j / (2 pi
+    // |r_j|) for a solid i (the hoop rate is added per particle). A crack face counts while it closes or while i is still compressed (so a
     // face that opens lets i relax to zero pressure, never into tension): without the
     // second condition an opening face kept its compression and pushed on, pumping energy
     // into debris (`jet-temperature-sweep`: energy error 2.7 %, a splash past CO2's range).
     let opening_face = pair.crack_face && pair.approach >= 0.0 && p_i.pressure_over_rho <= 0.0;
     let continuity_weight = if opening_face {
         0.0
-    } else if !axisymmetric {
-        mj
     } else if p_i.solid && !pair.same_material {
         // A solid's density follows its own body's motion alone (A2), as its strain rate does.
         0.0
     } else if !same_body {
         settings.geometry.volume_density(&xi, rho_i) * area_j
+    } else if !axisymmetric {
+        mj
     } else if p_i.solid {
         mj / (TAU * ring_radius_m(&f.position_m[j]))
     } else {

@@ -36,7 +36,7 @@
 //!   of the same material: the rate of the planar summation sum_j mu_j W_ij (rho is even across
 //!   the axis, so this sum has no kink there), and the hoop rate. A neighbour of another
 //!   material does not count: a solid's density follows its own body's motion, as its strain
-//!   rate does. Counted by its area (the fluid's form, F1), a fluid spreading over the rock
+//!   rate does (the plane does the same since 2026-12-24, `super::forces`). Counted by its area (the fluid's form, F1), a fluid spreading over the rock
 //!   compressed the rock's top row: the planar sum over the fluid reads the fluid's
 //!   dv_r/dr + dv_z/dz = -v_r / r, whose hoop part the solid's own hoop rate (its own v_r,
 //!   about 0) does not cancel. Measured in `impinging-jet` (elastic block, R / dx = 8): the top

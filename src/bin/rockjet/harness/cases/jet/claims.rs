@@ -280,10 +280,11 @@ fn by_choice(records: &[Arc<Record>]) -> Vec<(JetEos, Vec<Ensemble>)> {
     out
 }
 
-/// The volume's factor from SI to the claims' unit (mm^3 in r-z, mm^2 per mm in the plane).
+/// The volume's factor from SI to the claims' unit (mm^3 for the round jet, mm^2 per mm in the
+/// plane).
 fn volume_scale(geometry: JetGeometry) -> f64 {
     match geometry {
-        JetGeometry::RoundRz => 1e9,
+        JetGeometry::RoundRz | JetGeometry::Quarter3d => 1e9,
         JetGeometry::PlanarSlab => 1e6,
     }
 }
@@ -550,7 +551,7 @@ fn claims(records: &ClaimRecords) -> Vec<Claim> {
     } = records;
     let scale = volume_scale(*geometry);
     let volume_quantity: &'static str = match geometry {
-        JetGeometry::RoundRz => "V(CO2) - V(water) [mm^3]",
+        JetGeometry::RoundRz | JetGeometry::Quarter3d => "V(CO2) - V(water) [mm^3]",
         JetGeometry::PlanarSlab => "V(CO2) - V(water) [mm^2 per mm]",
     };
     vec![
@@ -580,7 +581,9 @@ fn claims(records: &ClaimRecords) -> Vec<Claim> {
             seed_value: "340 K",
             rule: "320-360 K: V(340 K) above every other by more than 2 noise of the difference (fails when one is above V(340 K) by that)",
             quantity: match geometry {
-                JetGeometry::RoundRz => "smallest V(340 K) - V(T) [mm^3]",
+                JetGeometry::RoundRz | JetGeometry::Quarter3d => {
+                    "smallest V(340 K) - V(T) [mm^3]"
+                }
                 JetGeometry::PlanarSlab => "smallest V(340 K) - V(T) [mm^2 per mm]",
             },
             choices: peak_tests(sweep, &|r| r.claims_volume() * scale, |_| true),
@@ -708,7 +711,7 @@ fn claim_rows(claim: &Claim, geometry: JetGeometry, spacings: &[f64]) -> Vec<Cla
                 noise,
                 rule: claim.rule,
                 verdict: match geometry {
-                    JetGeometry::RoundRz => decided,
+                    JetGeometry::RoundRz | JetGeometry::Quarter3d => decided,
                     JetGeometry::PlanarSlab => "inconclusive (geometry)",
                 },
                 finest,

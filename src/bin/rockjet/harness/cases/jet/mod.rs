@@ -1,8 +1,10 @@
 //! The seed's jet results as cases (issues 8 and 17): `jet-temperature-sweep`,
-//! `jet-scco2-vs-water`, `jet-damage-stages`, `jet-rim-3d`, and `seed-claims`, which writes
-//! `claims.csv` by the rules of `verification/claims.md`.
+//! `jet-scco2-vs-water`, `jet-damage-stages`, `jet-rim-3d`, `jet-rz-vs-3d` (the round jet's r-z
+//! answer against the 3-D quarter, `crosscheck`), and `seed-claims`, which writes `claims.csv`
+//! by the rules of `verification/claims.md`.
 //!
-//! The cases but `jet-rim-3d` (the whole 3-D block, `rim`) run 2-D scenes built from
+//! The cases but `jet-rim-3d` (the whole 3-D block, `rim`) and the quarter's runs of
+//! `jet-rz-vs-3d` run 2-D scenes built from
 //! `scenes/co2-2d-quick.toml` (the seed's block, jet and nozzle) for each variant: geometry, fluid, inlet temperature, jet EOS choice, spacing and
 //! ensemble member. The round jet in r-z ([`JetGeometry::RoundRz`], with the fluids' viscosity
 //! switch) decides the claims at three spacings with three seeds each (lattice jitter and flaws); the planar slab
@@ -16,6 +18,7 @@
 //! the seed's claims goes to CSV and PNG, and to the verdicts of `claims.csv`.
 
 mod claims;
+mod crosscheck;
 mod figures;
 mod rim;
 mod stages;
@@ -51,11 +54,14 @@ const ENSEMBLE_JITTER: f64 = 0.05;
 const RING_COALESCING: f64 = 0.3;
 
 /// The jet's geometry: the round jet in r-z decides the claims (claims.md); the planar slab
-/// (a line load, v1's geometry) runs beside it as a labelled comparison.
+/// (a line load, v1's geometry) runs beside it as a labelled comparison; the round jet on a
+/// quarter of the block in 3-D (two symmetry planes) is the cross-check of r-z at one spacing
+/// (`jet-rz-vs-3d`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum JetGeometry {
     RoundRz,
     PlanarSlab,
+    Quarter3d,
 }
 
 impl JetGeometry {
@@ -63,16 +69,22 @@ impl JetGeometry {
         match self {
             JetGeometry::RoundRz => "round-rz",
             JetGeometry::PlanarSlab => "planar-slab",
+            JetGeometry::Quarter3d => "quarter-3d",
         }
     }
 
     /// Spacings of the resolution study, coarse to fine [mm]. The round jet: three, each finer
     /// by sqrt(2) (claims.md); quick's keep `verify --quick` within 15 minutes on 2 cores
-    /// (README), full's are twice finer. The planar slab keeps v1's two.
+    /// (README), full's are twice finer. The planar slab keeps v1's two. The 3-D quarter runs at
+    /// the round jet's coarsest spacing (its cost: a 3-D run at 1 mm takes about as long as
+    /// the r-z ladder's finest, README).
     fn spacings_mm(self, mode: Mode) -> Vec<f64> {
         let finest = match (self, mode) {
             (JetGeometry::PlanarSlab, Mode::Full) => return vec![1.0, 0.5],
             (JetGeometry::PlanarSlab, _) => return vec![1.4, 1.0],
+            (JetGeometry::Quarter3d, _) => {
+                return JetGeometry::RoundRz.spacings_mm(mode)[..1].to_vec()
+            }
             (JetGeometry::RoundRz, Mode::Full) => 0.5,
             (JetGeometry::RoundRz, _) => 1.0,
         };
@@ -82,20 +94,39 @@ impl JetGeometry {
             .collect()
     }
 
-    /// The unit of a run's volumes: rings in r-z, per metre of thickness in the plane.
+    /// The unit of a run's volumes: rings in r-z and the whole block in 3-D, per metre of
+    /// thickness in the plane.
     fn volume_unit(self) -> &'static str {
         match self {
-            JetGeometry::RoundRz => "m^3",
+            JetGeometry::RoundRz | JetGeometry::Quarter3d => "m^3",
             JetGeometry::PlanarSlab => "m^2 per m",
         }
     }
 
+    /// What a run's volumes are multiplied by to give the whole jet's: 4 for the quarter,
+    /// whose observations are of the quarter (`rockjet::scene`).
+    fn volume_factor(self) -> f64 {
+        match self {
+            JetGeometry::Quarter3d => 4.0,
+            JetGeometry::RoundRz | JetGeometry::PlanarSlab => 1.0,
+        }
+    }
+
     /// Ensemble members per variant: three seeds of the rock's lattice jitter and flaws for the
-    /// round jet (claims.md), one run of the comparison slab.
+    /// round jet (claims.md), one run of the comparison slab and of the 3-D quarter (a 3-D run
+    /// costs as much as the r-z ensemble's nine).
     fn members(self) -> u64 {
         match self {
             JetGeometry::RoundRz => 3,
-            JetGeometry::PlanarSlab => 1,
+            JetGeometry::PlanarSlab | JetGeometry::Quarter3d => 1,
+        }
+    }
+
+    /// The dimension the runs are made in: 2 (the plane, r-z) or 3.
+    fn dimension(self) -> usize {
+        match self {
+            JetGeometry::Quarter3d => 3,
+            JetGeometry::RoundRz | JetGeometry::PlanarSlab => 2,
         }
     }
 }
@@ -149,20 +180,27 @@ impl Variant {
         scene.jet.fluid = self.fluid;
         scene.jet.inlet_temperature_k = self.temperature_k as f64;
         scene.jet.eos = self.eos;
-        if self.geometry == JetGeometry::RoundRz {
-            // The fluid numerics `impinging-jet` measured best (its quick gates): the switch.
-            scene.run.dimension = Dimension::Axisymmetric;
-            scene.numerics.viscosity = ViscosityForm::Switch;
-            // Thin rings coalesced: a ring from near the axis thins as 1 / r as it flows out,
-            // and one at r = 24 mm (h = 0.15 dx) was crushed by its heavier neighbours past the
-            // tabulated CO2's range (CO2 320 K, 1 mm). `impinging-jet` measures the option: the
-            // load on the wall within 3 %, 3-6x fewer steps, the wall's pressure integral low.
-            scene.numerics.ring_coalescing = RING_COALESCING;
-            // A member: the rock's lattice jittered and its flaws drawn by the member's seed.
-            scene.rock.lattice_jitter = ENSEMBLE_JITTER;
-            scene.rock.lattice_seed = self.member + 1;
-            scene.rock.flaws.seed = self.member + 1;
+        if self.geometry == JetGeometry::PlanarSlab {
+            return Ok(scene);
         }
+        // The round jet, in r-z or on the 3-D quarter: the fluid numerics `impinging-jet`
+        // measured best (its quick gates), the switch.
+        scene.numerics.viscosity = ViscosityForm::Switch;
+        // A member: the rock's lattice jittered and its flaws drawn by the member's seed.
+        scene.rock.lattice_jitter = ENSEMBLE_JITTER;
+        scene.rock.lattice_seed = self.member + 1;
+        scene.rock.flaws.seed = self.member + 1;
+        if self.geometry == JetGeometry::Quarter3d {
+            scene.run.dimension = Dimension::Quarter;
+            return Ok(scene);
+        }
+        scene.run.dimension = Dimension::Axisymmetric;
+        // Thin rings coalesced: a ring from near the axis thins as 1 / r as it flows out,
+        // and one at r = 24 mm (h = 0.15 dx) was crushed by its heavier neighbours past the
+        // tabulated CO2's range (CO2 320 K, 1 mm). `impinging-jet` measures the option: the
+        // load on the wall within 3 %, 3-6x fewer steps, the wall's pressure integral low.
+        // The 3-D quarter has no rings to coalesce.
+        scene.numerics.ring_coalescing = RING_COALESCING;
         Ok(scene)
     }
 }
@@ -175,6 +213,7 @@ pub fn cases() -> Vec<Box<dyn Case>> {
         Box::new(versus::JetScco2VsWater(store.clone())),
         Box::new(stages::JetDamageStages(store.clone())),
         Box::new(rim::JetRim3d(store.clone())),
+        Box::new(crosscheck::JetRzVs3d(store.clone())),
         Box::new(claims::SeedClaims(store)),
     ]
 }
@@ -209,22 +248,29 @@ impl Record {
     }
 
     /// v1's fractured volume at the end: failed rock present (the boundary zone included) plus
-    /// rock gone as debris [m^2 per m in the plane: a debris particle counts dx^2; m^3 in r-z,
-    /// where a debris ring counts the failed debris volume, its ring's m / rho0].
+    /// rock gone as debris [m^2 per m in the plane: a debris particle counts dx^2; m^3 in r-z
+    /// and 3-D (the whole block's), where a debris particle counts the failed debris volume,
+    /// its m / rho0].
     fn v1_fractured_volume(&self) -> f64 {
         let dx = self.variant.spacing_mm * 1e-3;
-        self.last()
-            .map_or(f64::NAN, |o| match self.variant.geometry {
-                JetGeometry::PlanarSlab => o.failed_volume_m3 + o.debris_count as f64 * dx * dx,
-                JetGeometry::RoundRz => o.failed_volume_m3 + o.failed_debris_volume_m3,
-            })
+        let geometry = self.variant.geometry;
+        self.last().map_or(f64::NAN, |o| match geometry {
+            JetGeometry::PlanarSlab => o.failed_volume_m3 + o.debris_count as f64 * dx * dx,
+            JetGeometry::RoundRz | JetGeometry::Quarter3d => {
+                geometry.volume_factor() * (o.failed_volume_m3 + o.failed_debris_volume_m3)
+            }
+        })
     }
 
     /// The fractured volume of claims.md at the end: failed rock outside the boundary zone and
-    /// failed debris [m^3 in r-z, m^2 per m in the plane]; NaN for a stopped run.
+    /// failed debris [m^3 in r-z and 3-D (the whole block's), m^2 per m in the plane]; NaN for
+    /// a stopped run.
     fn claims_volume(&self) -> f64 {
         match (&self.error, self.last()) {
-            (None, Some(o)) => o.failed_volume_outside_zone_m3 + o.failed_debris_volume_m3,
+            (None, Some(o)) => {
+                self.variant.geometry.volume_factor()
+                    * (o.failed_volume_outside_zone_m3 + o.failed_debris_volume_m3)
+            }
             _ => f64::NAN,
         }
     }
@@ -353,8 +399,8 @@ struct RunRow {
     eos: &'static str,
     spacing_mm: f64,
     wall_s: f64,
-    /// The unit of the volumes: m^3 for the round jet (ring volumes), m^2 (per metre of
-    /// thickness) for the planar slab.
+    /// The unit of the volumes: m^3 for the round jet (ring volumes; the 3-D quarter's times
+    /// four, the whole block's), m^2 (per metre of thickness) for the planar slab.
     volume_unit: &'static str,
     fractured_volume: f64,
     fractured_length_m: f64,
@@ -390,6 +436,7 @@ fn run_rows(records: &[Arc<Record>]) -> Vec<RunRow> {
         .map(|r| {
             let last = r.last();
             let pick = |f: fn(&Observation) -> f64| last.map_or(f64::NAN, f);
+            let factor = r.variant.geometry.volume_factor();
             RunRow {
                 geometry: r.variant.geometry.name(),
                 member: r.variant.member,
@@ -426,14 +473,29 @@ fn run_rows(records: &[Arc<Record>]) -> Vec<RunRow> {
                 connected_fractured_length_m: pick(|o| o.connected_fracture.length_m),
                 connected_fractured_length_resolvable: last
                     .is_some_and(|o| o.connected_fracture.resolvable),
-                failed_volume_outside_zone: pick(|o| o.failed_volume_outside_zone_m3),
-                failed_debris_volume: pick(|o| o.failed_debris_volume_m3),
+                failed_volume_outside_zone: factor * pick(|o| o.failed_volume_outside_zone_m3),
+                failed_debris_volume: factor * pick(|o| o.failed_debris_volume_m3),
                 energy_error: r.energy_error,
                 mass_error: r.mass_error,
                 stopped: r.error.clone().unwrap_or_default(),
             }
         })
         .collect()
+}
+
+/// A run's pit profile at its end, mirrored about the axis, as a plot series [mm].
+fn profile_series(r: &Record, dashed: bool) -> Series {
+    Series {
+        label: variant_label(&r.variant),
+        points: r
+            .profile
+            .iter()
+            .rev()
+            .map(|&(x, d)| (-x * 1e3, -d * 1e3))
+            .chain(r.profile.iter().map(|&(x, d)| (x * 1e3, -d * 1e3)))
+            .collect(),
+        dashed,
+    }
 }
 
 fn variant_label(v: &Variant) -> String {

@@ -39,35 +39,46 @@ fn run_variant(variant: Variant) -> Record {
         error: None,
         frames: Vec::new(),
     };
-    let outcome = (|| -> Result<(), String> {
-        let scene = variant.scene()?.resolve().map_err(|e| e.to_string())?;
-        let mut run = JetRun::<2>::new(&scene).map_err(|e| e.to_string())?;
-        record.arrival_s = scene.standoff_m / run.inflow.velocity_m_s;
-        let end_s = record.arrival_s + (SEED_END_US - SEED_ARRIVAL_US) * 1e-6;
-        let start = run.observe().map_err(|e| e.to_string())?;
-        record.series.push(start.clone());
-        record.frames.push(run.damage_slice());
-        record.energy_error = 0.0;
-        let mut k = 1;
-        loop {
-            let t = (k as f64 * SAMPLE_US * 1e-6).min(end_s);
-            run.advance_to(t, |_| {}).map_err(|e| e.to_string())?;
-            let now = run.observe().map_err(|e| e.to_string())?;
-            record.energy_error = worst(record.energy_error, energy_error(&start, &now));
-            record.series.push(now);
-            record.frames.push(run.damage_slice());
-            if t >= end_s {
-                break;
-            }
-            k += 1;
-        }
-        record.mass_error = run.mass_balance_error().map_err(|e| e.to_string())?;
-        record.profile = run.pit_profile();
-        Ok(())
-    })();
+    let outcome = match variant.geometry.dimension() {
+        3 => run_into::<3>(&mut record),
+        _ => run_into::<2>(&mut record),
+    };
     record.error = outcome.err();
     record.wall_s = started.elapsed().as_secs_f64();
     record
+}
+
+/// Runs `record`'s variant in D dimensions to seed time 550 us, observing it every 10 us into
+/// the record; why it stopped, if it did.
+fn run_into<const D: usize>(record: &mut Record) -> Result<(), String> {
+    let scene = record
+        .variant
+        .scene()?
+        .resolve()
+        .map_err(|e| e.to_string())?;
+    let mut run = JetRun::<D>::new(&scene).map_err(|e| e.to_string())?;
+    record.arrival_s = scene.standoff_m / run.inflow.velocity_m_s;
+    let end_s = record.arrival_s + (SEED_END_US - SEED_ARRIVAL_US) * 1e-6;
+    let start = run.observe().map_err(|e| e.to_string())?;
+    record.series.push(start.clone());
+    record.frames.push(run.damage_slice());
+    record.energy_error = 0.0;
+    let mut k = 1;
+    loop {
+        let t = (k as f64 * SAMPLE_US * 1e-6).min(end_s);
+        run.advance_to(t, |_| {}).map_err(|e| e.to_string())?;
+        let now = run.observe().map_err(|e| e.to_string())?;
+        record.energy_error = worst(record.energy_error, energy_error(&start, &now));
+        record.series.push(now);
+        record.frames.push(run.damage_slice());
+        if t >= end_s {
+            break;
+        }
+        k += 1;
+    }
+    record.mass_error = run.mass_balance_error().map_err(|e| e.to_string())?;
+    record.profile = run.pit_profile();
+    Ok(())
 }
 
 /// The records run so far, by variant key.

@@ -64,17 +64,7 @@ impl Case for JetScco2VsWater {
                         && r.variant.member == 0
                         && r.error.is_none()
                 })
-                .map(|r| Series {
-                    label: variant_label(&r.variant),
-                    points: r
-                        .profile
-                        .iter()
-                        .rev()
-                        .map(|&(x, d)| (-x * 1e3, -d * 1e3))
-                        .chain(r.profile.iter().map(|&(x, d)| (x * 1e3, -d * 1e3)))
-                        .collect(),
-                    dashed: r.variant.fluid == FluidKind::Water,
-                })
+                .map(|r| profile_series(r, r.variant.fluid == FluidKind::Water))
                 .collect(),
         }
         .write(&ctx.dir.join("profiles.png"))?;

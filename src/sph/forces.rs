@@ -17,7 +17,11 @@
 //! pair-symmetric form. The continuity there depends on the particle: a fluid's is (F1), over
 //! all neighbours, and a solid's (A2), over those of its own material. Across two materials the
 //! plane takes the same rules (since 2026-12-24): a fluid counts a neighbour of another material
-//! by rho_i m_j / rho_j (Colagrossi & Landrini's multiphase form), a solid not at all. Counted by
+//! by rho_i m_j / rho_j (Colagrossi & Landrini's multiphase form), a solid not at all, and a
+//! crack face counts by rho_i m_j / rho_j as in r-z (it was m_j). Two solids of different
+//! materials would therefore meet through the pair force alone, with neither density seeing the
+//! other (in r-z as in the plane; no scene has two, and the summation density, which counts every
+//! neighbour by m_j, does not follow these rules). Counted by
 //! its mass, the jet arriving at 318 m/s compressed the HJC rock's top row by the fluid's motion,
 //! not the rock's own, and HJC's compaction kept it: in the plane and the 3-D block the top row
 //! stood at 2.6 times the axial stress of the row below it at 5 us and failed first, where r-z,

@@ -710,9 +710,11 @@ fn claim_rows(claim: &Claim, geometry: JetGeometry, spacings: &[f64]) -> Vec<Cla
                 },
                 noise,
                 rule: claim.rule,
+                // claims.md decides on the round jet in r-z; the slab is a comparison and the
+                // 3-D quarter a cross-check at one spacing (no claim reads its runs today).
                 verdict: match geometry {
-                    JetGeometry::RoundRz | JetGeometry::Quarter3d => decided,
-                    JetGeometry::PlanarSlab => "inconclusive (geometry)",
+                    JetGeometry::RoundRz => decided,
+                    JetGeometry::PlanarSlab | JetGeometry::Quarter3d => "inconclusive (geometry)",
                 },
                 finest,
             })

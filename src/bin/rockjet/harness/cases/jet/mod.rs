@@ -3,10 +3,10 @@
 //! answer against the 3-D quarter, `crosscheck`), and `seed-claims`, which writes `claims.csv`
 //! by the rules of `verification/claims.md`.
 //!
-//! The cases but `jet-rim-3d` (the whole 3-D block, `rim`) and the quarter's runs of
-//! `jet-rz-vs-3d` run 2-D scenes built from
-//! `scenes/co2-2d-quick.toml` (the seed's block, jet and nozzle) for each variant: geometry, fluid, inlet temperature, jet EOS choice, spacing and
-//! ensemble member. The round jet in r-z ([`JetGeometry::RoundRz`], with the fluids' viscosity
+//! The cases but `jet-rim-3d` (the whole 3-D block, `rim`) run scenes built from
+//! `scenes/co2-2d-quick.toml` (the seed's block, jet and nozzle) for each variant: geometry (r-z,
+//! the plane, or for `jet-rz-vs-3d` the 3-D quarter), fluid, inlet temperature, jet EOS choice,
+//! spacing and ensemble member. The round jet in r-z ([`JetGeometry::RoundRz`], with the fluids' viscosity
 //! switch) decides the claims at three spacings with three seeds each (lattice jitter and flaws); the planar slab
 //! (v1's geometry and numerics, one member at two spacings) runs beside it as a labelled
 //! comparison. A variant runs once per `verify` process and is shared, through one
@@ -205,7 +205,7 @@ impl Variant {
     }
 }
 
-/// The four jet cases, sharing one store of runs.
+/// The jet cases, sharing one store of runs.
 pub fn cases() -> Vec<Box<dyn Case>> {
     let store = Arc::new(RunStore::default());
     vec![

@@ -2,15 +2,19 @@
 //! `verification/claims.md` ("Metrics, in physical units"), written there before this code.
 //!
 //! - Depth profile d(r): the rock points in ring columns one spacing dx wide (column k holds the
-//!   points with k dx <= r < (k + 1) dx, the lattice column at (k + 1/2) dx). Going down a column
-//!   from the original surface, d is where the damage, interpolated linearly between the point
-//!   centres, first falls below 1. A failed point has D = 1 and an intact one D < 1, so that is
+//!   lattice stacks whose centre lies at k dx <= r < (k + 1) dx: in r-z and the plane one stack,
+//!   the lattice column at (k + 1/2) dx; in 3-D the stacks of an annulus). Going down a stack
+//!   from the original surface, its depth is where the damage, interpolated linearly between the
+//!   point centres, first falls below 1; d is the mean of the column's stacks' depths. (Until
+//!   2026-12-25 a 3-D column pooled its stacks' points, so that one intact point anywhere on the
+//!   annulus set its depth: an azimuthal minimum, which read a 3-D pit shallow and narrow.) A failed point has D = 1 and an intact one D < 1, so that is
 //!   the centre of the deepest failed point above the first intact one; a row gone above the
 //!   first intact point (washed out) counts as failed at its centre, the intact point's depth
 //!   less dx. A column intact at its top reads 0 (an intact top point pushed down by more than
 //!   dx, as in compaction, reads that push less dx). Points more than dx/2 above the original
-//!   surface (thrown chunks) are not the column. A column with no intact point above the cap
-//!   (the block's depth less its boundary zone) reads the cap and is flagged.
+//!   surface (thrown chunks) are not the column. A stack with no intact point above the cap
+//!   (the block's depth less its boundary zone) reads the cap, and its column is flagged (its d
+//!   is a lower bound); so does a column with no stack.
 //! - Pit depth: the largest d. Widths: twice the largest r at which d, interpolated linearly in r
 //!   between the column centres, is at least dx/2 (at the surface) and at least half the pit
 //!   depth (at half depth). The width moves continuously with the columns' depths, not in steps
@@ -30,7 +34,36 @@
 
 use super::{PitShape, RockPoint, MAX_BINS};
 use nalgebra::SVector;
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
+
+/// The lattice stack of a rock point: the lateral cell of one spacing it lies in (the rock
+/// lattice's centres sit at (i + 1/2) dx, and its jitter keeps each within its cell), and the
+/// ring column that the cell's centre falls in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct LatticeStack {
+    /// The ring column k of the cell's centre: k dx <= r < (k + 1) dx.
+    pub column: usize,
+    /// The cell's index along each lateral axis (the second is 0 in 2-D).
+    pub cell: [i64; 2],
+}
+
+impl LatticeStack {
+    /// The stack of a point at `x` [m] (the last axis up) on a lattice of spacing `spacing_m`
+    /// [m]. A non-finite position or spacing gives some stack; the column rules skip such
+    /// points by their r and depth.
+    pub fn of<const D: usize>(x: &SVector<f64, D>, spacing_m: f64) -> Self {
+        let mut cell = [0i64; 2];
+        let mut centre_r2 = 0.0;
+        for (a, c) in cell.iter_mut().enumerate().take(D - 1) {
+            *c = (x[a] / spacing_m).floor() as i64;
+            centre_r2 += (*c as f64 + 0.5).powi(2);
+        }
+        Self {
+            column: centre_r2.sqrt() as usize,
+            cell,
+        }
+    }
+}
 
 /// One ring column's depth.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,7 +72,7 @@ pub struct ColumnDepth {
     pub r_m: f64,
     /// Depth d of the pit at the column [m].
     pub depth_m: f64,
-    /// Whether the column failed down to the cap (d is the cap, a lower bound).
+    /// Whether a stack of the column failed down to the cap (d is a lower bound).
     pub capped: bool,
 }
 
@@ -62,40 +95,51 @@ pub fn column_depths(
     // The columns whose lattice centre (k + 1/2) dx lies within the radius: a partial column at
     // the edge would hold no lattice points and read as failed through.
     let count = (radius_m / dx - 0.5).ceil().max(0.0) as usize;
-    let mut columns: Vec<Vec<(f64, bool)>> = vec![Vec::new(); count];
+    // Each stack's points above the cap, in a map ordered by column, so that the means are
+    // summed in one order. A stack seen only below the cap (its rock above washed out) is
+    // empty and reads the cap.
+    let mut stacks: BTreeMap<LatticeStack, Vec<(f64, bool)>> = BTreeMap::new();
     for p in points {
-        let in_column = p.r_m.is_finite() && p.depth_m.is_finite() && p.r_m >= 0.0;
-        if in_column && p.depth_m >= -0.5 * dx && p.depth_m < cap_m {
-            if let Some(column) = columns.get_mut((p.r_m / dx) as usize) {
-                column.push((p.depth_m, p.failed));
+        let valid = p.r_m.is_finite() && p.depth_m.is_finite() && p.r_m >= 0.0;
+        if valid && p.depth_m >= -0.5 * dx && p.stack.column < count {
+            let stack = stacks.entry(p.stack).or_default();
+            if p.depth_m < cap_m {
+                stack.push((p.depth_m, p.failed));
             }
         }
     }
-    columns
-        .iter_mut()
+    let mut sums = vec![(0.0, 0usize, false); count];
+    for (stack, rows) in stacks.iter_mut() {
+        let (depth_m, capped) = stack_depth(rows, dx, cap_m);
+        let sum = &mut sums[stack.column];
+        *sum = (sum.0 + depth_m, sum.1 + 1, sum.2 || capped);
+    }
+    sums.iter()
         .enumerate()
-        .map(|(k, column)| {
-            column.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let r_m = (k as f64 + 0.5) * dx;
-            let first_intact = column.iter().position(|&(_, failed)| !failed);
-            match first_intact {
-                Some(i) => {
-                    let gone_above = column[i].0 - dx;
-                    let failed_above = i.checked_sub(1).map_or(0.0, |j| column[j].0);
-                    ColumnDepth {
-                        r_m,
-                        depth_m: gone_above.max(failed_above).max(0.0),
-                        capped: false,
-                    }
-                }
-                None => ColumnDepth {
-                    r_m,
-                    depth_m: cap_m,
-                    capped: true,
-                },
-            }
+        .map(|(k, &(depth_sum_m, stack_count, capped))| ColumnDepth {
+            r_m: (k as f64 + 0.5) * dx,
+            depth_m: if stack_count == 0 {
+                cap_m
+            } else {
+                depth_sum_m / stack_count as f64
+            },
+            capped: capped || stack_count == 0,
         })
         .collect()
+}
+
+/// One stack's depth from its points (depth [m], failed) above the cap `cap_m` [m], and whether
+/// it failed down to the cap (module doc).
+fn stack_depth(rows: &mut [(f64, bool)], dx: f64, cap_m: f64) -> (f64, bool) {
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    match rows.iter().position(|&(_, failed)| !failed) {
+        Some(i) => {
+            let gone_above = rows[i].0 - dx;
+            let failed_above = i.checked_sub(1).map_or(0.0, |j| rows[j].0);
+            (gone_above.max(failed_above).max(0.0), false)
+        }
+        None => (cap_m, true),
+    }
 }
 
 /// The pit's measures from its columns.
@@ -268,6 +312,7 @@ pub fn connected_fracture<const D: usize>(
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::point;
     use super::*;
 
     const DX: f64 = 1e-3;
@@ -276,10 +321,13 @@ mod tests {
     /// from the top, the first `gone_rows` removed.
     fn column(k: usize, rows: usize, failed_rows: usize, gone_rows: usize) -> Vec<RockPoint> {
         (gone_rows..rows)
-            .map(|j| RockPoint {
-                r_m: (k as f64 + 0.5) * DX,
-                depth_m: (j as f64 + 0.5) * DX,
-                failed: j < failed_rows,
+            .map(|j| {
+                point(
+                    (k as f64 + 0.5) * DX,
+                    (j as f64 + 0.5) * DX,
+                    DX,
+                    j < failed_rows,
+                )
             })
             .collect()
     }
@@ -314,6 +362,47 @@ mod tests {
         thrown[1].failed = true;
         let c = column_depths(&thrown, DX, DX, 18.0 * DX);
         assert!((c[0].depth_m / DX - 1.5).abs() < 1e-9, "{c:?}");
+    }
+
+    #[test]
+    fn a_3d_column_is_the_mean_of_its_annulus_s_stacks() {
+        use nalgebra::Vector3;
+        // A quarter lattice of 3 x 3 stacks, 20 rows, each stack failed from the top by the
+        // rows given; every point nudged by up to a fifth of a spacing, as the jitter does.
+        let failed_rows = |i: i64, j: i64| match (i, j) {
+            (1, 0) => 2,  // column 1 (r = 1.58 dx)
+            (0, 1) => 4,  // column 1
+            (1, 1) => 0,  // column 2 (2.12 dx): intact
+            (2, 0) => 3,  // column 2 (2.55 dx)
+            (0, 2) => 3,  // column 2
+            (2, 1) => 20, // column 2 (2.92 dx): failed through
+            _ => 0,       // (1, 2) in column 2, (2, 2) in column 3 (3.54 dx)
+        };
+        let mut points = Vec::new();
+        for i in 0..3i64 {
+            for j in 0..3i64 {
+                for row in 0..20i64 {
+                    let nudge = 0.2 * DX * (((i + 2 * j + row) % 3) as f64 - 1.0);
+                    let x = Vector3::new(
+                        (i as f64 + 0.5) * DX + nudge,
+                        (j as f64 + 0.5) * DX - nudge,
+                        -(row as f64 + 0.5) * DX,
+                    );
+                    points.push(RockPoint::at(&x, DX, row < failed_rows(i, j)));
+                }
+            }
+        }
+        let cap = 18.0 * DX;
+        let columns = column_depths(&points, DX, 3.0 * DX, cap);
+        let depths: Vec<f64> = columns.iter().map(|c| c.depth_m / DX).collect();
+        // Column 2: (0 + 2.5 + 2.5 + 18 + 0) / 5; pooled, its intact stacks' tops would read 0.
+        for (got, want) in depths.iter().zip([0.0, 0.5 * (1.5 + 3.5), 23.0 / 5.0]) {
+            assert!((got - want).abs() < 1e-9, "{depths:?}");
+        }
+        assert_eq!(
+            columns.iter().map(|c| c.capped).collect::<Vec<_>>(),
+            [false, false, true]
+        );
     }
 
     #[test]

@@ -43,7 +43,8 @@
 
 pub mod columns;
 
-use nalgebra::{Matrix4, Vector4};
+use columns::{lateral, LatticeStack};
+use nalgebra::{Matrix4, SVector, Vector4};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Most bins a pit profile may have (a spacing typed in m instead of mm stays an error, not an
@@ -83,7 +84,7 @@ impl PitShape {
     }
 }
 
-/// One rock point for [`pit_profile`].
+/// One rock point for [`pit_profile`] and [`columns::column_depths`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RockPoint {
     /// Distance from the jet axis (>= 0) [m].
@@ -92,6 +93,21 @@ pub struct RockPoint {
     pub depth_m: f64,
     /// Whether the point has failed (damage reached 1).
     pub failed: bool,
+    /// The lattice stack it stands in (the column measures read each stack on its own).
+    pub stack: LatticeStack,
+}
+
+impl RockPoint {
+    /// The point at `x` [m] (the last axis up, the original surface at 0) on a rock lattice of
+    /// spacing `spacing_m` [m].
+    pub fn at<const D: usize>(x: &SVector<f64, D>, spacing_m: f64, failed: bool) -> Self {
+        Self {
+            r_m: lateral(x),
+            depth_m: -x[D - 1],
+            failed,
+            stack: LatticeStack::of(x, spacing_m),
+        }
+    }
 }
 
 /// depth(r) [m] by the intact-surface rule (module doc), as (bin centre r [m], depth [m]) on
@@ -428,6 +444,18 @@ pub fn three_stage_fit(t: &[f64], y: &[f64]) -> Result<StageFit, FitError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector2;
+
+    /// A point at distance `r_m` from the axis and depth `depth_m` [m] on a 2-D lattice of
+    /// spacing `dx` [m] (r is kept as given, even if negative).
+    pub(super) fn point(r_m: f64, depth_m: f64, dx: f64, failed: bool) -> RockPoint {
+        RockPoint {
+            r_m,
+            depth_m,
+            failed,
+            stack: LatticeStack::of(&Vector2::new(r_m, -depth_m), dx),
+        }
+    }
 
     /// A 2-D lattice block, columns i at r = (i + 1/2) dx and rows j at depth (j + 1/2) dx, with
     /// the points `keep` keeps, failed where `failed` says.
@@ -442,11 +470,12 @@ mod tests {
         for i in 0..columns {
             for j in 0..rows {
                 if keep(i, j) {
-                    points.push(RockPoint {
-                        r_m: (i as f64 + 0.5) * dx,
-                        depth_m: (j as f64 + 0.5) * dx,
-                        failed: failed(i, j),
-                    });
+                    points.push(point(
+                        (i as f64 + 0.5) * dx,
+                        (j as f64 + 0.5) * dx,
+                        dx,
+                        failed(i, j),
+                    ));
                 }
             }
         }
@@ -486,11 +515,7 @@ mod tests {
             dx,
         );
         let mut chunk = lattice(30, 60, dx, |_, _| true, |_, j| j < 2);
-        chunk.push(RockPoint {
-            r_m: 0.25 * dx,
-            depth_m: -3.0 * dx,
-            failed: false,
-        });
+        chunk.push(point(0.25 * dx, -3.0 * dx, dx, false));
         assert!((depths(&pit_profile(&chunk, dx, dx, 15e-3))[0] - 2.0 * dx).abs() < 1e-12 * dx);
     }
 
@@ -592,11 +617,7 @@ mod tests {
         // NaN depth in bin 0 would otherwise be taken as its surface).
         for (r, d) in bad {
             for failed in [true, false] {
-                block.push(RockPoint {
-                    r_m: r,
-                    depth_m: d,
-                    failed,
-                });
+                block.push(point(r, d, dx, failed));
             }
         }
         assert_depths(&depths(&pit_profile(&block, dx, dx, 4e-3)), &[0.0; 4], dx);

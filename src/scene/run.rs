@@ -241,7 +241,8 @@ impl<const D: usize> JetRun<D> {
     /// The rock's points for the morphology rules: distance from the axis, depth below the
     /// original surface, failed or not.
     fn rock_points(&self) -> Vec<RockPoint> {
-        self.local_rock().iter().map(RockSample::point).collect()
+        let dx = self.spacing_m();
+        self.local_rock().iter().map(|r| r.point(dx)).collect()
     }
 
     /// The rock's damage in the plane through the jet axis: (distance from the axis [m], height
@@ -340,7 +341,7 @@ impl<const D: usize> JetRun<D> {
             lateral(&r.position_m) < self.inner_radius_m() && -r.position_m[D - 1] < deepest
         };
         let reference_volume = |r: &RockSample<D>| r.mass_kg / self.domain.rock_density_kg_m3;
-        let rock_points: Vec<RockPoint> = rock.iter().map(RockSample::point).collect();
+        let rock_points: Vec<RockPoint> = rock.iter().map(|r| r.point(dx)).collect();
         let columns = column_depths(&rock_points, dx, self.inner_radius_m(), deepest);
         let failed_outside_zone: Vec<&RockSample<D>> =
             failed.iter().copied().filter(|r| outside_zone(r)).collect();
@@ -409,12 +410,8 @@ struct RockSample<const D: usize> {
 
 impl<const D: usize> RockSample<D> {
     /// The point the morphology rules read.
-    fn point(&self) -> RockPoint {
-        RockPoint {
-            r_m: lateral(&self.position_m),
-            depth_m: -self.position_m[D - 1],
-            failed: self.damage >= 1.0,
-        }
+    fn point(&self, spacing_m: f64) -> RockPoint {
+        RockPoint::at(&self.position_m, spacing_m, self.damage >= 1.0)
     }
 }
 

@@ -16,13 +16,13 @@
 //! coarse spacing decides nothing about convergence. Gates: solver health, as the other jet
 //! cases.
 //!
-//! Known biases of the comparison (a review's, not measured): the column measures pool every
-//! azimuth of an annulus into one column, so in 3-D one intact particle anywhere on the ring
-//! sets its depth (an azimuthal minimum, where r-z's rings are uniform by construction): the
-//! quarter's depth and width read low. Its jet is a staircase of lattice columns, 13 mm^2 of the
-//! quarter at 1 mm against pi R^2 / 4 = 12.57 mm^2 (+3.5 %; -4.5 % at 2 mm). The volumes are the
-//! failed rock within the inner radius (both geometries leave the boundary zone out), the
-//! failed counts in `runs.csv` the quarter's own.
+//! Known biases of the comparison: the quarter's jet is a staircase of lattice columns, 13 mm^2
+//! of the quarter at 1 mm against pi R^2 / 4 = 12.57 mm^2 (+3.5 %; -4.5 % at 2 mm). The column
+//! measures average an annulus's lattice stacks (since 2026-12-25; before, they pooled its
+//! particles, so that one intact particle anywhere on the ring set its depth, and the quarter's
+//! depth and width read low); the pit profiles in the figure are still the binned profile,
+//! which pools them. The volumes are the failed rock within the inner radius (both geometries
+//! leave the boundary zone out), the failed counts in `runs.csv` the quarter's own.
 
 use super::*;
 

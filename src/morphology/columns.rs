@@ -1,20 +1,22 @@
 //! The pit and the fracture in physical units, independent of any bin width: the measures of
 //! `verification/claims.md` ("Metrics, in physical units"), written there before this code.
 //!
-//! - Depth profile d(r): the rock points in ring columns one spacing dx wide (column k holds the
-//!   lattice stacks whose centre lies at k dx <= r < (k + 1) dx: in r-z and the plane one stack,
-//!   the lattice column at (k + 1/2) dx; in 3-D the stacks of an annulus). Going down a stack
-//!   from the original surface, its depth is where the damage, interpolated linearly between the
-//!   point centres, first falls below 1; d is the mean of the column's stacks' depths. (Until
-//!   2026-12-25 a 3-D column pooled its stacks' points, so that one intact point anywhere on the
-//!   annulus set its depth: an azimuthal minimum, which read a 3-D pit shallow and narrow.) A failed point has D = 1 and an intact one D < 1, so that is
-//!   the centre of the deepest failed point above the first intact one; a row gone above the
-//!   first intact point (washed out) counts as failed at its centre, the intact point's depth
-//!   less dx. A column intact at its top reads 0 (an intact top point pushed down by more than
-//!   dx, as in compaction, reads that push less dx). Points more than dx/2 above the original
-//!   surface (thrown chunks) are not the column. A stack with no intact point above the cap
-//!   (the block's depth less its boundary zone) reads the cap, and its column is flagged (its d
-//!   is a lower bound); so does a column with no stack.
+//! - Depth profile d(r): the rock points in ring columns one spacing dx wide. A column holds
+//!   the lattice stacks (the points of one lateral lattice cell, by their position now) whose
+//!   cell centre lies at k dx <= r < (k + 1) dx: in r-z and the plane one stack, the lattice
+//!   column at (k + 1/2) dx; in 3-D the stacks of an annulus. Going down a stack from the
+//!   original surface, its depth is where the damage, interpolated linearly between the point
+//!   centres, first falls below 1; d is the mean of the column's stacks' depths. (Until
+//!   2026-12-25 a 3-D column pooled its stacks' points, so that one intact point anywhere on
+//!   the annulus set its depth: an azimuthal minimum, which read a 3-D pit shallow and narrow.)
+//!   A failed point has D = 1 and an intact one D < 1, so a stack's depth is the centre of its
+//!   deepest failed point above its first intact one; a row gone above the first intact point
+//!   (washed out) counts as failed at its centre, the intact point's depth less dx. A stack
+//!   intact at its top reads 0 (an intact top point pushed down by more than dx, as in
+//!   compaction, reads that push less dx). Points more than dx/2 above the original surface
+//!   (thrown chunks) are not the stack. A stack with no intact point above the cap (the block's
+//!   depth less its boundary zone) reads the cap, and its column is flagged (its d is a lower
+//!   bound), as is a column with no stack.
 //! - Pit depth: the largest d. Widths: twice the largest r at which d, interpolated linearly in r
 //!   between the column centres, is at least dx/2 (at the surface) and at least half the pit
 //!   depth (at half depth). The width moves continuously with the columns' depths, not in steps
@@ -26,8 +28,9 @@
 //! - Fractured length: the largest depth of the lower edge (centre + dx/2) of a failed point
 //!   connected to the impact region through failed points within 1.5 dx of each other; only
 //!   points above the cap, and not thrown above the surface (as for the columns), count. The impact region is the failed rock the jet's pit exposes
-//!   within R_jet of the axis: failed points there less than dx below their column's depth d
-//!   (below the surface itself where there is no pit). Within one spacing of the cap the length
+//!   within R_jet of the axis: failed points there less than dx below the depth d of the column
+//!   at their own r (in 3-D the annulus's mean, which no claim reads; below the surface itself
+//!   where there is no pit). Within one spacing of the cap the length
 //!   is not resolvable. (claims.md first said "at the surface"; once the pit has formed the
 //!   failed rock at the surface has been washed out, and the first runs found no impact region
 //!   at all: the rule was replaced before any v2 verdict, claims.md says so.)
@@ -39,7 +42,7 @@ use std::collections::{BTreeMap, HashMap};
 /// The lattice stack of a rock point: the lateral cell of one spacing it lies in (the rock
 /// lattice's centres sit at (i + 1/2) dx, and its jitter keeps each within its cell), and the
 /// ring column that the cell's centre falls in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub struct LatticeStack {
     /// The ring column k of the cell's centre: k dx <= r < (k + 1) dx.
     pub column: usize,
@@ -49,13 +52,16 @@ pub struct LatticeStack {
 
 impl LatticeStack {
     /// The stack of a point at `x` [m] (the last axis up) on a lattice of spacing `spacing_m`
-    /// [m]. A non-finite position or spacing gives some stack; the column rules skip such
-    /// points by their r and depth.
-    pub fn of<const D: usize>(x: &SVector<f64, D>, spacing_m: f64) -> Self {
+    /// [m]; with `mirrored` the lateral axes are mirror planes (a half or quarter block, r-z's
+    /// axis), and a point that has crossed one is taken at its image, as its r is. A non-finite
+    /// position or spacing gives some stack; the column rules skip such points by their r and
+    /// depth.
+    pub fn of<const D: usize>(x: &SVector<f64, D>, spacing_m: f64, mirrored: bool) -> Self {
         let mut cell = [0i64; 2];
         let mut centre_r2 = 0.0;
         for (a, c) in cell.iter_mut().enumerate().take(D - 1) {
-            *c = (x[a] / spacing_m).floor() as i64;
+            let lateral = if mirrored { x[a].abs() } else { x[a] };
+            *c = (lateral / spacing_m).floor() as i64;
             centre_r2 += (*c as f64 + 0.5).powi(2);
         }
         Self {
@@ -388,7 +394,7 @@ mod tests {
                         (j as f64 + 0.5) * DX - nudge,
                         -(row as f64 + 0.5) * DX,
                     );
-                    points.push(RockPoint::at(&x, DX, row < failed_rows(i, j)));
+                    points.push(RockPoint::at(&x, DX, true, row < failed_rows(i, j)));
                 }
             }
         }
@@ -402,6 +408,46 @@ mod tests {
         assert_eq!(
             columns.iter().map(|c| c.capped).collect::<Vec<_>>(),
             [false, false, true]
+        );
+        // A stack's column is its cell centre's, not its point's: stack (2, 1) (centre 2.92 dx)
+        // keeps a point pushed out to r = 3.0 dx in column 2.
+        let pushed = Vector3::new(2.85 * DX, 1.05 * DX, -0.5 * DX);
+        assert_eq!(LatticeStack::of(&pushed, DX, true).column, 2);
+        // Across a mirror plane a point is its image's; the whole block's cells run below 0.
+        let across = Vector3::new(-0.1 * DX, 1.5 * DX, -0.5 * DX);
+        assert_eq!(
+            LatticeStack::of(&across, DX, true),
+            LatticeStack {
+                column: 1,
+                cell: [0, 1]
+            }
+        );
+        assert_eq!(
+            LatticeStack::of(&across, DX, false),
+            LatticeStack {
+                column: 1,
+                cell: [-1, 1]
+            }
+        );
+        // The whole block's four stacks around the axis are column 0, and average.
+        let whole: Vec<RockPoint> = [
+            (-1.0, -1.0, 2),
+            (-1.0, 0.0, 0),
+            (0.0, -1.0, 4),
+            (0.0, 0.0, 2),
+        ]
+        .iter()
+        .flat_map(|&(i, j, failed): &(f64, f64, i64)| {
+            (0..20i64).map(move |row| {
+                let x = Vector3::new((i + 0.5) * DX, (j + 0.5) * DX, -(row as f64 + 0.5) * DX);
+                RockPoint::at(&x, DX, false, row < failed)
+            })
+        })
+        .collect();
+        let centre = column_depths(&whole, DX, DX, cap);
+        assert!(
+            (centre[0].depth_m / DX - (1.5 + 0.0 + 3.5 + 1.5) / 4.0).abs() < 1e-9,
+            "{centre:?}"
         );
     }
 

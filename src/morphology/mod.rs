@@ -99,13 +99,19 @@ pub struct RockPoint {
 
 impl RockPoint {
     /// The point at `x` [m] (the last axis up, the original surface at 0) on a rock lattice of
-    /// spacing `spacing_m` [m].
-    pub fn at<const D: usize>(x: &SVector<f64, D>, spacing_m: f64, failed: bool) -> Self {
+    /// spacing `spacing_m` [m] whose lateral axes are mirror planes when `mirrored`
+    /// ([`LatticeStack::of`]).
+    pub fn at<const D: usize>(
+        x: &SVector<f64, D>,
+        spacing_m: f64,
+        mirrored: bool,
+        failed: bool,
+    ) -> Self {
         Self {
             r_m: lateral(x),
             depth_m: -x[D - 1],
             failed,
-            stack: LatticeStack::of(x, spacing_m),
+            stack: LatticeStack::of(x, spacing_m, mirrored),
         }
     }
 }
@@ -453,7 +459,7 @@ mod tests {
             r_m,
             depth_m,
             failed,
-            stack: LatticeStack::of(&Vector2::new(r_m, -depth_m), dx),
+            stack: LatticeStack::of(&Vector2::new(r_m, -depth_m), dx, true),
         }
     }
 

@@ -241,8 +241,7 @@ impl<const D: usize> JetRun<D> {
     /// The rock's points for the morphology rules: distance from the axis, depth below the
     /// original surface, failed or not.
     fn rock_points(&self) -> Vec<RockPoint> {
-        let dx = self.spacing_m();
-        self.local_rock().iter().map(|r| r.point(dx)).collect()
+        self.local_rock().iter().map(|r| self.point_of(r)).collect()
     }
 
     /// The rock's damage in the plane through the jet axis: (distance from the axis [m], height
@@ -289,6 +288,13 @@ impl<const D: usize> JetRun<D> {
             self.pit_bin_m(),
             self.inner_radius_m(),
         )
+    }
+
+    /// The point the morphology rules read of rock particle `r` (a half or quarter block's
+    /// lateral axes are mirror planes, the whole block's are not).
+    fn point_of(&self, r: &RockSample<D>) -> RockPoint {
+        let mirrored = !self.domain.full_block;
+        RockPoint::at(&r.position_m, self.spacing_m(), mirrored, r.damage >= 1.0)
     }
 
     /// This rank's rock particles, in particle order.
@@ -341,7 +347,7 @@ impl<const D: usize> JetRun<D> {
             lateral(&r.position_m) < self.inner_radius_m() && -r.position_m[D - 1] < deepest
         };
         let reference_volume = |r: &RockSample<D>| r.mass_kg / self.domain.rock_density_kg_m3;
-        let rock_points: Vec<RockPoint> = rock.iter().map(|r| r.point(dx)).collect();
+        let rock_points: Vec<RockPoint> = rock.iter().map(|r| self.point_of(r)).collect();
         let columns = column_depths(&rock_points, dx, self.inner_radius_m(), deepest);
         let failed_outside_zone: Vec<&RockSample<D>> =
             failed.iter().copied().filter(|r| outside_zone(r)).collect();
@@ -406,13 +412,6 @@ struct RockSample<const D: usize> {
     damage: f64,
     /// sqrt(3/2 S:S) [Pa].
     effective_stress_pa: f64,
-}
-
-impl<const D: usize> RockSample<D> {
-    /// The point the morphology rules read.
-    fn point(&self, spacing_m: f64) -> RockPoint {
-        RockPoint::at(&self.position_m, spacing_m, self.damage >= 1.0)
-    }
 }
 
 #[cfg(test)]

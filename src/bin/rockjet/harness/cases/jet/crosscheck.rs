@@ -154,27 +154,16 @@ impl Case for JetRzVs3d {
             &ctx.dir.join("rz_vs_3d.csv"),
             &cross_rows(&records, spacing_mm),
         )?;
-        LinePlot {
-            title: "330 K, seed time 550 us: pit profiles, r-z (first member) and 3-D quarter (dashed)",
-            x_label: "r [mm]",
-            y_label: "pit depth [mm] (negative down)",
-            log_y: false,
-            series: records
-                .iter()
-                .filter(|r| {
-                    r.variant.spacing_mm == spacing_mm
-                        && r.variant.member == 0
-                        && r.error.is_none()
-                })
-                .map(|r| {
-                    let mut series =
-                        profile_series(r, r.variant.geometry == JetGeometry::Quarter3d);
-                    series.label = format!("{} {}", r.variant.fluid.name(), r.variant.geometry.name());
-                    series
-                })
-                .collect(),
-        }
-        .write(&ctx.dir.join("profiles.png"))?;
+        write_profiles(
+            ctx.dir,
+            "330 K, seed time 550 us: pit profiles, r-z (first member) and 3-D quarter (dashed)",
+            &records,
+            |v| v.spacing_mm == spacing_mm,
+            |r| Series {
+                label: format!("{} {}", r.variant.fluid.name(), r.variant.geometry.name()),
+                ..profile_series(r, r.variant.geometry == JetGeometry::Quarter3d)
+            },
+        )?;
         Ok(health(&records, ctx.mode))
     }
 }

@@ -35,6 +35,7 @@ use rockjet::morphology::{three_stage_fit, PitShape, StageFit};
 use rockjet::scene::{Dimension, JetEos, Observation, Scene};
 use rockjet::sph::settings::ViscosityForm;
 use serde::Serialize;
+use std::path::Path;
 use std::sync::Arc;
 use store::RunStore;
 
@@ -119,14 +120,6 @@ impl JetGeometry {
         match self {
             JetGeometry::RoundRz => 3,
             JetGeometry::PlanarSlab | JetGeometry::Quarter3d => 1,
-        }
-    }
-
-    /// The dimension the runs are made in: 2 (the plane, r-z) or 3.
-    fn dimension(self) -> usize {
-        match self {
-            JetGeometry::Quarter3d => 3,
-            JetGeometry::RoundRz | JetGeometry::PlanarSlab => 2,
         }
     }
 }
@@ -481,6 +474,30 @@ fn run_rows(records: &[Arc<Record>]) -> Vec<RunRow> {
             }
         })
         .collect()
+}
+
+/// Writes `dir/profiles.png`: under `title`, the pit profiles (`profile_series`, made by
+/// `series`) of the completed first-member runs among `records` whose variant `pick` keeps.
+fn write_profiles(
+    dir: &Path,
+    title: &str,
+    records: &[Arc<Record>],
+    pick: impl Fn(&Variant) -> bool,
+    series: impl Fn(&Record) -> Series,
+) -> Result<(), HarnessError> {
+    LinePlot {
+        title,
+        x_label: "r [mm]",
+        y_label: "pit depth [mm] (negative down)",
+        log_y: false,
+        series: records
+            .iter()
+            .filter(|r| r.variant.member == 0 && r.error.is_none() && pick(&r.variant))
+            .map(|r| series(r))
+            .collect(),
+    }
+    .write(&dir.join("profiles.png"))?;
+    Ok(())
 }
 
 /// A run's pit profile at its end, mirrored about the axis, as a plot series [mm].

@@ -16,7 +16,7 @@
 //! Gates: solver health only, as the other jet cases (runs that stop, the energy budget, the
 //! mass bookkeeping).
 
-use super::store::{energy_error, worst, RunStore};
+use super::store::{observe_to, RunStore};
 use super::{SEED_ARRIVAL_US, SEED_END_US};
 use crate::harness::tolerances::Mode;
 use crate::harness::{Case, CaseContext, HarnessError, Metric};
@@ -36,9 +36,7 @@ const SECTORS: usize = 16;
 const MAX_MODE: usize = 7;
 /// Time after the jet's arrival that the quick smoke run covers [us].
 const SMOKE_US: f64 = 20.0;
-/// Observations of the energy budget [us].
-const SAMPLE_US: f64 = 10.0;
-/// Observations of the rim: every fifth of the budget's, 50 us.
+/// Observations of the rim: every fifth of the budget's (`store::observe_to`: 10 us), 50 us.
 const RIM_EVERY_SAMPLES: usize = 5;
 
 pub struct JetRim3d(pub(super) Arc<RunStore>);
@@ -85,48 +83,43 @@ impl Case for JetRim3d {
         };
         let end_s = arrival_s + after_arrival_us * 1e-6;
         let start = run.observe().map_err(|e| fail(&e))?;
-        let (mut energy, mut stopped) = (0.0, 0.0);
+        let mut energy = 0.0;
         let mut rows = String::from("time_us,seed_time_us,mean_radius_mm,dominant_mode");
         for k in 1..=MAX_MODE {
             rows.push_str(&format!(",amplitude_{k}"));
         }
         rows.push('\n');
         let mut last_rim = Err("no observation".to_string());
-        let mut k = 1;
-        loop {
-            let t = (k as f64 * SAMPLE_US * 1e-6).min(end_s);
-            if let Err(e) = run.advance_to(t, |_| {}) {
-                stopped = 1.0;
-                rows.push_str(&format!("# stopped: {e}\n"));
-                break;
+        let observed = observe_to(&mut run, &start, end_s, &mut energy, |run, _, k, t| {
+            if k % RIM_EVERY_SAMPLES != 0 && t < end_s {
+                return Ok(());
             }
-            let now = run.observe().map_err(|e| fail(&e))?;
-            energy = worst(energy, energy_error(&start, &now));
-            let rim_due = k % RIM_EVERY_SAMPLES == 0 || t >= end_s;
-            if rim_due {
-                last_rim = rim_now(&run, spacing_m, scene.domain.half_width_m);
-                let seed_us = SEED_ARRIVAL_US + (t - arrival_s) * 1e6;
-                match &last_rim {
-                    Ok(m) => {
-                        rows.push_str(&format!(
-                            "{},{seed_us},{},{}",
-                            t * 1e6,
-                            m.mean_radius_m * 1e3,
-                            m.dominant_mode.map_or(0, |k| k)
-                        ));
-                        for a in &m.amplitudes {
-                            rows.push_str(&format!(",{a}"));
-                        }
-                        rows.push('\n');
+            last_rim = rim_now(run, spacing_m, scene.domain.half_width_m);
+            let seed_us = SEED_ARRIVAL_US + (t - arrival_s) * 1e6;
+            match &last_rim {
+                Ok(m) => {
+                    rows.push_str(&format!(
+                        "{},{seed_us},{},{}",
+                        t * 1e6,
+                        m.mean_radius_m * 1e3,
+                        m.dominant_mode.map_or(0, |k| k)
+                    ));
+                    for a in &m.amplitudes {
+                        rows.push_str(&format!(",{a}"));
                     }
-                    Err(why) => rows.push_str(&format!("# t = {} us: no rim: {why}\n", t * 1e6)),
+                    rows.push('\n');
                 }
+                Err(why) => rows.push_str(&format!("# t = {} us: no rim: {why}\n", t * 1e6)),
             }
-            if t >= end_s {
-                break;
+            Ok(())
+        });
+        let stopped = match observed {
+            Ok(()) => 0.0,
+            Err(e) => {
+                rows.push_str(&format!("# stopped: {e}\n"));
+                1.0
             }
-            k += 1;
-        }
+        };
         write_atomic(&ctx.dir.join("rim_modes.csv"), rows.as_bytes())?;
         let mut sectors = String::from("sector,theta_centre_deg,radius_mm\n");
         if let Ok(m) = &last_rim {

@@ -1,7 +1,7 @@
 //! The jet runs of one `verify` process: each variant runs once, on first demand, and its record
 //! is shared by every case that asks for it.
 
-use super::{Record, Variant, SAMPLE_US, SEED_ARRIVAL_US, SEED_END_US};
+use super::{JetGeometry, Record, Variant, SAMPLE_US, SEED_ARRIVAL_US, SEED_END_US};
 use rayon::prelude::*;
 use rockjet::scene::{JetRun, Observation};
 use std::collections::HashMap;
@@ -11,14 +11,14 @@ use std::time::Instant;
 /// The energy budget's drift from `start` to `now` over the kinetic energy the jet has brought
 /// so far (its particles at the start and the rows since); NaN stays NaN, so a non-finite budget
 /// fails the gate.
-pub(super) fn energy_error(start: &Observation, now: &Observation) -> f64 {
+fn energy_error(start: &Observation, now: &Observation) -> f64 {
     let scale = start.kinetic_energy_j + now.inflow_kinetic_energy_j;
     (now.energy_budget_j - start.energy_budget_j).abs() / scale
 }
 
 /// The larger of two errors, NaN if either is (f64::max would drop a NaN; a NaN budget must
 /// fail the gate).
-pub(super) fn worst(a: f64, b: f64) -> f64 {
+fn worst(a: f64, b: f64) -> f64 {
     if a.is_nan() || b.is_nan() {
         f64::NAN
     } else {
@@ -39,9 +39,10 @@ fn run_variant(variant: Variant) -> Record {
         error: None,
         frames: Vec::new(),
     };
-    let outcome = match variant.geometry.dimension() {
-        3 => run_into::<3>(&mut record),
-        _ => run_into::<2>(&mut record),
+    // The run's dimension: the plane and r-z are 2-D.
+    let outcome = match variant.geometry {
+        JetGeometry::Quarter3d => run_into::<3>(&mut record),
+        JetGeometry::RoundRz | JetGeometry::PlanarSlab => run_into::<2>(&mut record),
     };
     record.error = outcome.err();
     record.wall_s = started.elapsed().as_secs_f64();
@@ -63,22 +64,46 @@ fn run_into<const D: usize>(record: &mut Record) -> Result<(), String> {
     record.series.push(start.clone());
     record.frames.push(run.damage_slice());
     record.energy_error = 0.0;
+    observe_to(
+        &mut run,
+        &start,
+        end_s,
+        &mut record.energy_error,
+        |run, now, _, _| {
+            record.series.push(now);
+            record.frames.push(run.damage_slice());
+            Ok(())
+        },
+    )?;
+    record.mass_error = run.mass_balance_error().map_err(|e| e.to_string())?;
+    record.profile = run.pit_profile();
+    Ok(())
+}
+
+/// Advances `run` to `end_s` [s], observing it every `SAMPLE_US` and at `end_s`: each
+/// observation raises `energy_error_max` (the budget's worst drift from `start` so far, kept when
+/// the run stops)
+/// and goes to `on_sample` with the run, its sample number (1, 2, ...) and its time [s]. Why the
+/// run stopped, if it did.
+pub(super) fn observe_to<const D: usize>(
+    run: &mut JetRun<D>,
+    start: &Observation,
+    end_s: f64,
+    energy_error_max: &mut f64,
+    mut on_sample: impl FnMut(&JetRun<D>, Observation, usize, f64) -> Result<(), String>,
+) -> Result<(), String> {
     let mut k = 1;
     loop {
         let t = (k as f64 * SAMPLE_US * 1e-6).min(end_s);
         run.advance_to(t, |_| {}).map_err(|e| e.to_string())?;
         let now = run.observe().map_err(|e| e.to_string())?;
-        record.energy_error = worst(record.energy_error, energy_error(&start, &now));
-        record.series.push(now);
-        record.frames.push(run.damage_slice());
+        *energy_error_max = worst(*energy_error_max, energy_error(start, &now));
+        on_sample(run, now, k, t)?;
         if t >= end_s {
-            break;
+            return Ok(());
         }
         k += 1;
     }
-    record.mass_error = run.mass_balance_error().map_err(|e| e.to_string())?;
-    record.profile = run.pit_profile();
-    Ok(())
 }
 
 /// The records run so far, by variant key.

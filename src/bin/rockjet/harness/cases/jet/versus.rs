@@ -51,23 +51,13 @@ impl Case for JetScco2VsWater {
             .last()
             .copied()
             .unwrap_or(f64::NAN);
-        LinePlot {
-            title: "Round jet (r-z): pit profiles at seed time 550 us, 330 K (finest resolution, first member; mirrored)",
-            x_label: "r [mm]",
-            y_label: "pit depth [mm] (negative down)",
-            log_y: false,
-            series: records
-                .iter()
-                .filter(|r| {
-                    r.variant.geometry == round
-                        && r.variant.spacing_mm == finest
-                        && r.variant.member == 0
-                        && r.error.is_none()
-                })
-                .map(|r| profile_series(r, r.variant.fluid == FluidKind::Water))
-                .collect(),
-        }
-        .write(&ctx.dir.join("profiles.png"))?;
+        write_profiles(
+            ctx.dir,
+            "Round jet (r-z): pit profiles at seed time 550 us, 330 K (finest resolution, first member; mirrored)",
+            &records,
+            |v| v.geometry == round && v.spacing_mm == finest,
+            |r| profile_series(r, r.variant.fluid == FluidKind::Water),
+        )?;
         Ok(health(&records, ctx.mode))
     }
 }

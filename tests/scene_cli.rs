@@ -8,6 +8,16 @@ use common::TINY_SCENE as TINY;
 
 /// Writes `text` as scene `name` and runs `rockjet run` on it into a folder `out` beside it,
 /// with `extra` arguments; the run's output and that folder.
+/// Asserts that the command exited 0, showing its stderr if not.
+fn assert_succeeded(out: &std::process::Output) {
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 fn run_scene(name: &str, text: &str, extra: &[&str]) -> (std::process::Output, std::path::PathBuf) {
     let path = scene_file(name, text);
     let out_dir = path.parent().unwrap().join("out");
@@ -46,12 +56,7 @@ fn check_refuses_an_unknown_key_naming_it_and_a_scene_too_big() {
 #[test]
 fn run_writes_the_time_series_and_vtu_snapshots_with_their_arrays() {
     let (out, out_dir) = run_scene("run", TINY, &[]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_succeeded(&out);
     let series = std::fs::read_to_string(out_dir.join("time_series.csv")).unwrap();
     assert!(series.starts_with(
         "time_s,failed_count,failed_volume_m2,fractured_length_m,debris_count,pit_depth_m,pit_width_m,pit_w_index,"
@@ -74,6 +79,21 @@ fn run_writes_the_time_series_and_vtu_snapshots_with_their_arrays() {
 }
 
 #[test]
+fn an_r_z_run_names_its_whole_ring_volume_and_energies_so() {
+    let rz = TINY.replace("dimension = 2", "dimension = \"axisymmetric\"");
+    let (out, out_dir) = run_scene("run-rz", &rz, &[]);
+    assert_succeeded(&out);
+    let series = std::fs::read_to_string(out_dir.join("time_series.csv")).unwrap();
+    let header = series.lines().next().unwrap_or_default();
+    assert!(
+        header.starts_with("time_s,failed_count,failed_volume_m3,")
+            && header
+                .ends_with(",kinetic_energy_j,internal_energy_j,boundary_work_j,energy_budget_j"),
+        "{header}"
+    );
+}
+
+#[test]
 fn a_run_logged_to_a_file_shows_a_line_at_each_5_percent() {
     let (out, _) = run_scene("progress", &common::tiny_scene(20.0, 10.0), &[]);
     assert_eq!(out.status.code(), Some(0));
@@ -92,12 +112,7 @@ fn a_run_logged_to_a_file_shows_a_line_at_each_5_percent() {
 #[test]
 fn run_animate_writes_a_gif_with_a_frame_per_output() {
     let (out, out_dir) = run_scene("animate", &common::tiny_scene(20.0, 10.0), &["--animate"]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_succeeded(&out);
     let gif = std::fs::read(out_dir.join("damage.gif")).unwrap();
     assert_eq!(&gif[..6], b"GIF89a");
     // One graphic control extension (0x21 0xF9, 4 bytes, block terminator 0) followed by an
@@ -121,12 +136,7 @@ fn a_rock_deck_in_one_unit_system_exports_to_another_and_reads_back_the_same_roc
             "--units",
             units,
         ]);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_succeeded(&out);
         String::from_utf8(out.stdout).unwrap()
     };
     let with_deck = |name: &str, deck: &str, units: &str| {
@@ -177,12 +187,7 @@ fn a_scenes_exported_deck_drives_both_its_rock_and_its_jet_and_exports_again_the
             "--units",
             "kg-mm-ms",
         ]);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_succeeded(&out);
         String::from_utf8(out.stdout).unwrap()
     };
     let plain = scene_file("deck-both-plain", TINY);
@@ -203,12 +208,7 @@ fn a_scenes_exported_deck_drives_both_its_rock_and_its_jet_and_exports_again_the
     // The scene check of both gives the same jet.
     let check = |scene: &std::path::Path| {
         let out = rockjet(&["scene", "check", scene.to_str().unwrap()]);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_succeeded(&out);
         let text = String::from_utf8(out.stdout).unwrap();
         text.lines()
             .find(|l| l.contains("jet from the nozzle"))

@@ -18,7 +18,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$out"
 csv="$out/summary.csv"
-echo "variant,spacing_mm,wall_s,steps_per_s,time_us,failed_count,failed_volume_m2,fractured_length_mm,pit_depth_mm" >"$csv"
+echo "variant,spacing_mm,wall_s,steps_per_s,time_us,failed_count,failed_volume_m3,fractured_length_mm,pit_depth_mm" >"$csv"
 for variant in "${variants[@]}"; do
   fracture=${variant%%+*}
   case $variant in
@@ -37,7 +37,7 @@ for variant in "${variants[@]}"; do
       { echo "run $variant at $dx mm failed:"; tail -n 3 "$work/$variant-$dx.log"; }
     wall=$(echo "$(date +%s.%N) - $start" | bc)
     rate=$(grep -o '[0-9.e+]* steps/s' "$work/$variant-$dx.log" | tail -n 1 | cut -d' ' -f1)
-    # time_s,failed_count,failed_volume_m2,fractured_length_m,debris_count,pit_depth_m,...
+    # time_s,failed_count,failed_volume_m3,fractured_length_m,debris_count,pit_depth_m,...
     tail -n 1 "$work/$variant-$dx/time_series.csv" |
       awk -F, -v v="$variant" -v dx="$dx" -v w="$wall" -v r="${rate:-NaN}" \
         '{printf "%s,%s,%.1f,%s,%.1f,%d,%.6e,%.3f,%.3f\n", v, dx, w, r, $1*1e6, $2, $3, $4*1e3, $6*1e3}' >>"$csv"
@@ -48,10 +48,10 @@ done
   echo
   echo "Written by \`tools/fracture-convergence/run.sh\` ($(date -u +%Y-%m-%d), $(nproc) cores)."
   echo "Scene \`$scene\` (seed Table 1 jet EOS, 330 K, 60 MPa) with \`end_time_us = $end_us\` and"
-  echo "the rock variant per row; measures at the end. The failed volume is the r-z plane's area"
-  echo "of failed particles (time_series.csv's failed_volume_m2)."
+  echo "the rock variant per row; measures at the end. The failed volume is the failed rings' own"
+  echo "volume (time_series.csv's failed_volume_m3)."
   echo
-  echo "| variant | spacing [mm] | wall [s] | failed count | failed area [m^2] | fractured length [mm] | pit depth [mm] |"
+  echo "| variant | spacing [mm] | wall [s] | failed count | failed volume [m^3] | fractured length [mm] | pit depth [mm] |"
   echo "|---|---|---|---|---|---|---|"
   tail -n +2 "$csv" | awk -F, '{printf "| %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $6, $7, $8, $9}'
   echo
@@ -60,7 +60,7 @@ done
   for variant in "${variants[@]}"; do
     tail -n +2 "$csv" | awk -F, -v f="$variant" '$1 == f {v[n] = $7; l[n] = $8; d[n] = $9; n++}
       END {
-        printf "- %s: failed area %s, fractured length %s, pit depth %s\n", f,
+        printf "- %s: failed volume %s, fractured length %s, pit depth %s\n", f,
           (v[n-2] > 0 ? sprintf("%+.0f %%", 100 * (v[n-1] / v[n-2] - 1)) : "n/a (none failed)"),
           (l[n-2] > 0 ? sprintf("%+.0f %%", 100 * (l[n-1] / l[n-2] - 1)) : "n/a"),
           (d[n-2] > 0 ? sprintf("%+.0f %%", 100 * (d[n-1] / d[n-2] - 1)) : "n/a (no pit)")

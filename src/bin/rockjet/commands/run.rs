@@ -22,11 +22,12 @@ use crate::io::progress::Progress;
 
 use super::ranks::Ranks;
 use crate::io::vtu::{read_damage_slice, write_collection, write_pieces, write_snapshot};
-use crate::io::{write_atomic, write_csv};
+use crate::io::{write_atomic, write_csv_with_header};
 use crate::UsageError;
 use anyhow::Context;
 use rockjet::scene::{JetRun, ResolvedScene, ROCK};
 use rockjet::sph::domain::comm::ReduceOp;
+use rockjet::sph::geometry::Geometry;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -80,11 +81,14 @@ fn resume<const D: usize>(
     })
 }
 
+/// One line of `time_series.csv`. The volume and the energies are per metre of thickness in
+/// the plane (m^2, J/m) and whole in r-z and 3-D (m^3, J; the quarter's in a quarter scene):
+/// [`time_series_header`] names them so.
 #[derive(Serialize)]
 struct Row {
     time_s: f64,
     failed_count: usize,
-    failed_volume_m2: f64,
+    failed_volume: f64,
     fractured_length_m: f64,
     debris_count: usize,
     pit_depth_m: f64,
@@ -97,13 +101,58 @@ struct Row {
     columns_width_surface_m: f64,
     columns_w_index: f64,
     connected_fractured_length_m: f64,
-    kinetic_energy_j_m: f64,
-    internal_energy_j_m: f64,
-    boundary_work_j_m: f64,
-    energy_budget_j_m: f64,
+    kinetic_energy: f64,
+    internal_energy: f64,
+    boundary_work: f64,
+    energy_budget: f64,
     /// Effective stress at each probe [Pa], written to `probes.csv`.
     #[serde(skip)]
     probe_stress_pa: Vec<f64>,
+}
+
+/// `time_series.csv`'s column names, one per field of [`Row`] in its order, with the volume's
+/// and the energies' units of the geometry: per metre of thickness in the plane
+/// (`per_metre`), whole otherwise.
+fn time_series_header(per_metre: bool) -> [&'static str; ROW_WORDS] {
+    let (volume, energy) = if per_metre {
+        (
+            "failed_volume_m2",
+            [
+                "kinetic_energy_j_m",
+                "internal_energy_j_m",
+                "boundary_work_j_m",
+                "energy_budget_j_m",
+            ],
+        )
+    } else {
+        (
+            "failed_volume_m3",
+            [
+                "kinetic_energy_j",
+                "internal_energy_j",
+                "boundary_work_j",
+                "energy_budget_j",
+            ],
+        )
+    };
+    [
+        "time_s",
+        "failed_count",
+        volume,
+        "fractured_length_m",
+        "debris_count",
+        "pit_depth_m",
+        "pit_width_m",
+        "pit_w_index",
+        "columns_pit_depth_m",
+        "columns_width_surface_m",
+        "columns_w_index",
+        "connected_fractured_length_m",
+        energy[0],
+        energy[1],
+        energy[2],
+        energy[3],
+    ]
 }
 
 /// Words of one row in a checkpoint, before its probes.
@@ -119,7 +168,7 @@ impl Row {
         out.push(self.failed_count as u64);
         out.push(self.debris_count as u64);
         for x in [
-            self.failed_volume_m2,
+            self.failed_volume,
             self.fractured_length_m,
             self.pit_depth_m,
             self.pit_width_m,
@@ -128,10 +177,10 @@ impl Row {
             self.columns_width_surface_m,
             self.columns_w_index,
             self.connected_fractured_length_m,
-            self.kinetic_energy_j_m,
-            self.internal_energy_j_m,
-            self.boundary_work_j_m,
-            self.energy_budget_j_m,
+            self.kinetic_energy,
+            self.internal_energy,
+            self.boundary_work,
+            self.energy_budget,
         ] {
             out.push(x.to_bits());
         }
@@ -144,7 +193,7 @@ impl Row {
             time_s: f(0),
             failed_count: w[1] as usize,
             debris_count: w[2] as usize,
-            failed_volume_m2: f(3),
+            failed_volume: f(3),
             fractured_length_m: f(4),
             pit_depth_m: f(5),
             pit_width_m: f(6),
@@ -153,10 +202,10 @@ impl Row {
             columns_width_surface_m: f(9),
             columns_w_index: f(10),
             connected_fractured_length_m: f(11),
-            kinetic_energy_j_m: f(12),
-            internal_energy_j_m: f(13),
-            boundary_work_j_m: f(14),
-            energy_budget_j_m: f(15),
+            kinetic_energy: f(12),
+            internal_energy: f(13),
+            boundary_work: f(14),
+            energy_budget: f(15),
             probe_stress_pa: w[ROW_WORDS..].iter().map(|&x| f64::from_bits(x)).collect(),
         }
     }
@@ -282,6 +331,8 @@ fn run_in<const D: usize>(
     }
     let root = ranks.is_root();
     let dx = scene.domain.spacing_m;
+    // The plane's volumes and energies are per metre of thickness.
+    let per_metre = D == 2 && scene.settings.geometry != Geometry::Axisymmetric;
     let (end, interval) = (scene.end_time_s, scene.output_interval_s);
     let checkpoint_interval = scene.checkpoint_interval_s;
     let checkpoint_path = out.join(CHECKPOINT);
@@ -331,7 +382,7 @@ fn run_in<const D: usize>(
             state.rows.push(Row {
                 time_s: o.time_s,
                 failed_count: o.failed_count,
-                failed_volume_m2: o.failed_volume_m3,
+                failed_volume: o.failed_volume_m3,
                 fractured_length_m: o.fractured_length_m,
                 debris_count: o.debris_count,
                 pit_depth_m: o.pit.depth_max_m,
@@ -341,10 +392,10 @@ fn run_in<const D: usize>(
                 columns_width_surface_m: o.pit_columns.width_surface_m,
                 columns_w_index: o.pit_columns.w_index,
                 connected_fractured_length_m: o.connected_fracture.length_m,
-                kinetic_energy_j_m: o.kinetic_energy_j,
-                internal_energy_j_m: o.internal_energy_j,
-                boundary_work_j_m: o.boundary_work_j,
-                energy_budget_j_m: o.energy_budget_j,
+                kinetic_energy: o.kinetic_energy_j,
+                internal_energy: o.internal_energy_j,
+                boundary_work: o.boundary_work_j,
+                energy_budget: o.energy_budget_j,
                 probe_stress_pa: o.probe_stress_pa,
             });
             let snapshots: Vec<(f64, String)> = state
@@ -367,7 +418,11 @@ fn run_in<const D: usize>(
             }
             if root {
                 write_collection(&out.join("run.pvd"), &snapshots)?;
-                write_csv(&out.join("time_series.csv"), &state.rows)?;
+                write_csv_with_header(
+                    &out.join("time_series.csv"),
+                    &time_series_header(per_metre),
+                    &state.rows,
+                )?;
                 write_atomic(
                     &out.join("probes.csv"),
                     probes_csv(&probe_names, &state.rows).as_bytes(),
@@ -550,7 +605,7 @@ mod tests {
         Row {
             time_s,
             failed_count: 3,
-            failed_volume_m2: x(1),
+            failed_volume: x(1),
             fractured_length_m: x(2),
             debris_count: 4,
             pit_depth_m: x(3),
@@ -560,12 +615,39 @@ mod tests {
             columns_width_surface_m: x(7),
             columns_w_index: x(8),
             connected_fractured_length_m: x(9),
-            kinetic_energy_j_m: x(10),
-            internal_energy_j_m: x(11),
-            boundary_work_j_m: x(12),
-            energy_budget_j_m: x(13),
+            kinetic_energy: x(10),
+            internal_energy: x(11),
+            boundary_work: x(12),
+            energy_budget: x(13),
             probe_stress_pa: (0..probes).map(|k| x(20 + k)).collect(),
         }
+    }
+
+    #[test]
+    fn the_time_series_names_each_column_with_its_geometry_s_units() {
+        let path = std::env::temp_dir().join(format!(
+            "rockjet-time-series-header-{}.csv",
+            std::process::id()
+        ));
+        for (per_metre, volume, energy) in [
+            (true, "failed_volume_m2", "energy_budget_j_m"),
+            (false, "failed_volume_m3", "energy_budget_j"),
+        ] {
+            write_csv_with_header(&path, &time_series_header(per_metre), &[row(0.5, 1)]).unwrap();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let lines: Vec<&str> = text.lines().collect();
+            let names: Vec<&str> = lines[0].split(',').collect();
+            let values: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
+            assert_eq!(names.len(), values.len(), "{text}");
+            let at = |name: &str| values[names.iter().position(|n| *n == name).unwrap()];
+            // `row` sets field k to 0.5 + k (the counts 3 and 4): each name heads its own field.
+            assert_eq!(at("time_s"), 0.5);
+            assert_eq!((at("failed_count"), at("debris_count")), (3.0, 4.0));
+            assert_eq!(at(volume), 1.5);
+            assert_eq!(at("connected_fractured_length_m"), 9.5);
+            assert_eq!(at(energy), 13.5);
+        }
+        let _ = std::fs::remove_file(&path);
     }
 
     #[test]

@@ -79,11 +79,34 @@ fn write_atomic_via<W: Write>(
 
 /// Writes serialisable rows as CSV with a header from their field names.
 pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<(), OutputError> {
+    write_csv_rows(path, None, rows)
+}
+
+/// [`write_csv`] under the column names `header` instead of the fields' (one per field, in
+/// their order).
+pub fn write_csv_with_header<T: Serialize>(
+    path: &Path,
+    header: &[&str],
+    rows: &[T],
+) -> Result<(), OutputError> {
+    write_csv_rows(path, Some(header), rows)
+}
+
+fn write_csv_rows<T: Serialize>(
+    path: &Path,
+    header: Option<&[&str]>,
+    rows: &[T],
+) -> Result<(), OutputError> {
     let csv_error = |source| OutputError::Csv {
         path: path.into(),
         source,
     };
-    let mut writer = csv::Writer::from_writer(Vec::new());
+    let mut writer = csv::WriterBuilder::new()
+        .has_headers(header.is_none())
+        .from_writer(Vec::new());
+    if let Some(names) = header {
+        writer.write_record(names).map_err(csv_error)?;
+    }
     for row in rows {
         writer.serialize(row).map_err(csv_error)?;
     }

@@ -58,20 +58,24 @@ pub enum SphError {
         material: u16,
     },
     /// A particle's field has become non-finite during the run.
-    #[error("particle {particle}: {field} is not finite at t = {time_s} s")]
+    #[error("particle {particle} at {}: {field} is not finite at t = {time_s} s", millimetres(.position_m))]
     NonFinite {
-        /// Index of the particle.
+        /// Index of the particle (in a decomposed run, on its rank).
         particle: usize,
+        /// Where it was [m] (in r-z: r, z).
+        position_m: Vec<f64>,
         /// Name of the field.
         field: &'static str,
         /// Simulation time [s].
         time_s: f64,
     },
     /// The EOS could not give a fluid particle's state.
-    #[error("particle {particle}: fluid state failed at t = {time_s} s: {source}")]
+    #[error("particle {particle} at {}: fluid state failed at t = {time_s} s: {source}", millimetres(.position_m))]
     Fluid {
-        /// Index of the particle.
+        /// Index of the particle (in a decomposed run, on its rank).
         particle: usize,
+        /// Where it was [m] (in r-z: r, z).
+        position_m: Vec<f64>,
         /// Simulation time [s].
         time_s: f64,
         /// The EOS's error.
@@ -96,15 +100,19 @@ pub enum SphError {
     },
     /// The time step fell below the settings' `dt_floor_s` (or is NaN).
     #[error(
-        "time step {dt_s} s fell below the floor {floor_s} s at t = {time_s} s (set by particle {particle})"
+        "time step {dt_s} s fell below the floor {floor_s} s at t = {time_s} s (set by particle {particle} at {})",
+        millimetres(.position_m)
     )]
     TimeStepCollapsed {
         /// The step that would have been taken [s].
         dt_s: f64,
         /// The floor it fell below [s].
         floor_s: f64,
-        /// Index of the particle that limits the stable step.
+        /// Index of the particle that limits the stable step (in a decomposed run, the rank's
+        /// own, which may not be the one that sets the global step).
         particle: usize,
+        /// Where it was [m] (in r-z: r, z).
+        position_m: Vec<f64>,
         /// Simulation time [s].
         time_s: f64,
     },
@@ -115,6 +123,16 @@ pub enum SphError {
         #[source]
         source: domain::comm::CommError,
     },
+}
+
+/// A position [m] as "(x, y, z) mm", for the errors: an index alone names nothing a user can
+/// find in the output, and in a decomposed run it is the rank's own.
+fn millimetres(position_m: &[f64]) -> String {
+    let coordinates: Vec<String> = position_m
+        .iter()
+        .map(|x| format!("{:.4}", x * 1e3))
+        .collect();
+    format!("({}) mm", coordinates.join(", "))
 }
 
 /// x^(1/D): the spacing of a particle of volume (in 2-D area, in 1-D length) x [m].

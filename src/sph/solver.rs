@@ -566,6 +566,11 @@ impl<const D: usize> Simulation<D> {
                 dt_s: dt,
                 floor_s: self.settings.dt_floor_s,
                 particle: limiting,
+                position_m: self
+                    .particles
+                    .position_m
+                    .get(limiting)
+                    .map_or_else(Vec::new, |x| x.iter().copied().collect()),
                 time_s: self.time_s,
             });
         }
@@ -702,6 +707,7 @@ impl<const D: usize> Simulation<D> {
             if let Some(field) = field {
                 return Err(SphError::NonFinite {
                     particle: i,
+                    position_m: p.position_m[i].iter().copied().collect(),
                     field,
                     time_s: self.time_s,
                 });
@@ -969,14 +975,34 @@ mod tests {
         assert_eq!(sim.net_force_n(7), SVector::<f64, 2>::zeros());
     }
 
+    /// The text an error gives for where particle i of `sim` is: "(x, y) mm".
+    fn where_text(sim: &Simulation<2>, i: usize) -> String {
+        let x = sim.particles.position_m[i] * 1e3;
+        format!("({:.4}, {:.4}) mm", x[0], x[1])
+    }
+
     #[test]
-    fn a_collapsing_time_step_is_an_error_naming_the_particle() {
+    fn a_collapsing_time_step_is_an_error_naming_the_particle_and_where_it_is() {
         let mut sim = box_2d(6, &[(0.0, 0.0)], &[(0.0, 0.0)]);
         sim.settings.dt_floor_s = 1.0;
         match sim.step(f64::INFINITY) {
-            Err(SphError::TimeStepCollapsed { particle, .. }) => assert!(particle < 36),
+            Err(e @ SphError::TimeStepCollapsed { particle, .. }) => {
+                assert!(particle < 36);
+                assert!(e.to_string().contains(&where_text(&sim, particle)), "{e}");
+            }
             other => panic!("expected a collapsed step, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn a_particle_s_broken_state_is_an_error_saying_where_it_is() {
+        let mut sim = box_2d(6, &[(0.0, 0.0)], &[(0.0, 0.0)]);
+        sim.particles.energy_j_kg[7] = f64::NAN;
+        let e = sim
+            .step(f64::INFINITY)
+            .err()
+            .expect("a NaN energy stops the step");
+        assert!(e.to_string().contains(&where_text(&sim, 7)), "{e}");
     }
 
     #[test]

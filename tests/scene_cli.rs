@@ -6,8 +6,6 @@ use common::{run as rockjet, scene_file};
 
 use common::TINY_SCENE as TINY;
 
-/// Writes `text` as scene `name` and runs `rockjet run` on it into a folder `out` beside it,
-/// with `extra` arguments; the run's output and that folder.
 /// Asserts that the command exited 0, showing its stderr if not.
 fn assert_succeeded(out: &std::process::Output) {
     assert_eq!(
@@ -18,6 +16,8 @@ fn assert_succeeded(out: &std::process::Output) {
     );
 }
 
+/// Writes `text` as scene `name` and runs `rockjet run` on it into a folder `out` beside it,
+/// with `extra` arguments; the run's output and that folder.
 fn run_scene(name: &str, text: &str, extra: &[&str]) -> (std::process::Output, std::path::PathBuf) {
     let path = scene_file(name, text);
     let out_dir = path.parent().unwrap().join("out");

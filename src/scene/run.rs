@@ -47,7 +47,7 @@ pub struct Observation {
     /// Rock particles in the domain whose damage has reached 1.
     pub failed_count: usize,
     /// Volume of the failed rock still in the domain at its reference density [m^3, or m^2 per
-    /// unit thickness in 2-D].
+    /// unit thickness in the plane].
     pub failed_volume_m3: f64,
     /// Largest depth below the original surface of a failed particle's lower edge (its
     /// centre's depth + dx/2), outside the boundary zone [m].
@@ -63,14 +63,14 @@ pub struct Observation {
     /// ([`crate::morphology::columns::connected_fracture`]), outside the boundary zone.
     pub connected_fracture: FractureReach,
     /// Volume of the failed rock in the domain outside the boundary zone, at its reference
-    /// density [m^3, or m^2 per unit thickness in 2-D] (the zone's is the rest of
+    /// density [m^3, or m^2 per unit thickness in the plane] (the zone's is the rest of
     /// `failed_volume_m3`). Failed rock that has left the domain is `failed_debris_volume_m3`.
     pub failed_volume_outside_zone_m3: f64,
     /// Volume of the rock that left the domain failed, at its reference density [m^3, or m^2
-    /// per unit thickness in 2-D]: with `failed_volume_outside_zone_m3`, claims.md's
+    /// per unit thickness in the plane]: with `failed_volume_outside_zone_m3`, claims.md's
     /// fractured volume.
     pub failed_debris_volume_m3: f64,
-    /// Kinetic energy of all particles [J].
+    /// Kinetic energy of all particles [J; J/m in the plane, as every energy here].
     pub kinetic_energy_j: f64,
     /// Internal energy sum m e of all particles [J].
     pub internal_energy_j: f64,
@@ -127,7 +127,7 @@ pub struct JetRun<const D: usize> {
     /// continues only the scene it was written for.
     fingerprint: u64,
     /// Reference volume m / rho0 of the rock particles that left the domain failed [m^3, or m^2
-    /// per unit thickness in 2-D].
+    /// per unit thickness in the plane].
     failed_debris_volume_m3: f64,
 }
 

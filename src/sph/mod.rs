@@ -100,18 +100,19 @@ pub enum SphError {
     },
     /// The time step fell below the settings' `dt_floor_s` (or is NaN).
     #[error(
-        "time step {dt_s} s fell below the floor {floor_s} s at t = {time_s} s (set by particle {particle} at {})",
-        millimetres(.position_m)
+        "time step {dt_s} s fell below the floor {floor_s} s at t = {time_s} s (set by {})",
+        limiting_particle(*.particle, .position_m)
     )]
     TimeStepCollapsed {
         /// The step that would have been taken [s].
         dt_s: f64,
         /// The floor it fell below [s].
         floor_s: f64,
-        /// Index of the particle that limits the stable step (in a decomposed run, the rank's
-        /// own, which may not be the one that sets the global step).
+        /// Index of the particle that limits this rank's stable step (in a decomposed run, on
+        /// its rank).
         particle: usize,
-        /// Where it was [m] (in r-z: r, z).
+        /// Where it was [m] (in r-z: r, z); empty on a rank whose particles do not set the
+        /// global step.
         position_m: Vec<f64>,
         /// Simulation time [s].
         time_s: f64,
@@ -133,6 +134,15 @@ fn millimetres(position_m: &[f64]) -> String {
         .map(|x| format!("{:.4}", x * 1e3))
         .collect();
     format!("({}) mm", coordinates.join(", "))
+}
+
+/// The particle that set a collapsed step, or that another rank's did (its position empty).
+fn limiting_particle(particle: usize, position_m: &[f64]) -> String {
+    if position_m.is_empty() {
+        "a particle on another rank".to_string()
+    } else {
+        format!("particle {particle} at {}", millimetres(position_m))
+    }
 }
 
 /// x^(1/D): the spacing of a particle of volume (in 2-D area, in 1-D length) x [m].

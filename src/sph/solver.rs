@@ -556,12 +556,14 @@ impl<const D: usize> Simulation<D> {
 
     fn step_on_worker(&mut self, dt_max_s: f64) -> Result<f64, SphError> {
         self.migrate()?;
-        let (stable, limiting) = self.stable_dt();
-        let mut stable = [stable];
+        let (stable_here, limiting) = self.stable_dt();
+        let mut stable = [stable_here];
         self.reduce(&mut stable, ReduceOp::Min)?;
         let [stable] = stable;
         let dt = stable.min(dt_max_s);
         if dt.is_nan() || dt < self.settings.dt_floor_s {
+            // Only the rank whose particle sets the global step says where it is.
+            let sets_it = !(stable_here > stable);
             return Err(SphError::TimeStepCollapsed {
                 dt_s: dt,
                 floor_s: self.settings.dt_floor_s,
@@ -570,6 +572,7 @@ impl<const D: usize> Simulation<D> {
                     .particles
                     .position_m
                     .get(limiting)
+                    .filter(|_| sets_it)
                     .map_or_else(Vec::new, |x| x.iter().copied().collect()),
                 time_s: self.time_s,
             });
@@ -1002,6 +1005,10 @@ mod tests {
             .step(f64::INFINITY)
             .err()
             .expect("a NaN energy stops the step");
+        assert!(
+            matches!(e, SphError::NonFinite { particle: 7, .. }),
+            "{e:?}"
+        );
         assert!(e.to_string().contains(&where_text(&sim, 7)), "{e}");
     }
 

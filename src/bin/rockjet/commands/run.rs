@@ -82,7 +82,8 @@ fn resume<const D: usize>(
 }
 
 /// One line of `time_series.csv`. The volume and the energies are per metre of thickness in
-/// the plane (m^2, J/m) and whole in r-z and 3-D (m^3, J; the quarter's in a quarter scene):
+/// the plane (m^2, J/m; the half-plane's) and whole in r-z and 3-D (m^3, J; the quarter's in
+/// a quarter scene):
 /// [`time_series_header`] names them so.
 #[derive(Serialize)]
 struct Row {
@@ -110,10 +111,13 @@ struct Row {
     probe_stress_pa: Vec<f64>,
 }
 
+/// Columns of `time_series.csv`: [`Row`]'s fields but the probes.
+const TIME_SERIES_COLUMNS: usize = 16;
+
 /// `time_series.csv`'s column names, one per field of [`Row`] in its order, with the volume's
 /// and the energies' units of the geometry: per metre of thickness in the plane
 /// (`per_metre`), whole otherwise.
-fn time_series_header(per_metre: bool) -> [&'static str; ROW_WORDS] {
+fn time_series_header(per_metre: bool) -> [&'static str; TIME_SERIES_COLUMNS] {
     let (volume, energy) = if per_metre {
         (
             "failed_volume_m2",

@@ -126,6 +126,11 @@ pub enum SphError {
     },
 }
 
+/// A particle's position [m] as the errors carry it.
+fn error_position<const D: usize>(x: &nalgebra::SVector<f64, D>) -> Vec<f64> {
+    x.iter().copied().collect()
+}
+
 /// A position [m] as "(x, y, z) mm", for the errors: an index alone names nothing a user can
 /// find in the output, and in a decomposed run it is the rank's own.
 fn millimetres(position_m: &[f64]) -> String {

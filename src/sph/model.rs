@@ -156,7 +156,7 @@ impl<const D: usize, E: FluidEos + Send> MaterialModel<D> for FluidModel<E> {
                     .state(particles.density_kg_m3[i], particles.energy_j_kg[i])
                     .map_err(|source| SphError::Fluid {
                         particle: i,
-                        position_m: particles.position_m[i].iter().copied().collect(),
+                        position_m: super::error_position(&particles.position_m[i]),
                         time_s,
                         source,
                     })?;
@@ -255,7 +255,7 @@ impl<const D: usize, S: SolidMaterial + Send> MaterialModel<D> for SolidModel<S>
                 if !step.pressure_pa.is_finite() || !step.deviator_scale.is_finite() {
                     return Err(SphError::NonFinite {
                         particle: i,
-                        position_m: particles.position_m[i].iter().copied().collect(),
+                        position_m: super::error_position(&particles.position_m[i]),
                         field: "solid pressure or deviator",
                         time_s,
                     });

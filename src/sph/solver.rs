@@ -573,7 +573,7 @@ impl<const D: usize> Simulation<D> {
                     .position_m
                     .get(limiting)
                     .filter(|_| sets_it)
-                    .map_or_else(Vec::new, |x| x.iter().copied().collect()),
+                    .map_or_else(Vec::new, super::error_position),
                 time_s: self.time_s,
             });
         }
@@ -710,7 +710,7 @@ impl<const D: usize> Simulation<D> {
             if let Some(field) = field {
                 return Err(SphError::NonFinite {
                     particle: i,
-                    position_m: p.position_m[i].iter().copied().collect(),
+                    position_m: super::error_position(&p.position_m[i]),
                     field,
                     time_s: self.time_s,
                 });

@@ -271,8 +271,9 @@ impl<const D: usize> JetRun<D> {
         self.domain.spacing_m
     }
 
-    /// Largest distance from the axis outside the boundary zone [m].
-    fn inner_radius_m(&self) -> f64 {
+    /// Largest lateral distance from the axis outside the boundary zone (the spacings next to
+    /// the side faces, which fail by their dashpots' own action) [m].
+    pub fn inner_radius_m(&self) -> f64 {
         self.domain.half_width_m - BOUNDARY_ZONE_SPACINGS * self.spacing_m()
     }
 

@@ -42,11 +42,10 @@ const RIM_EVERY_SAMPLES: usize = 5;
 pub struct JetRim3d(pub(super) Arc<RunStore>);
 
 /// The rim's modes now, from the failed top-layer rock (module doc), or why there are none.
-fn rim_now(run: &JetRun<3>, spacing_m: f64, half_width_m: f64) -> Result<RimModes, String> {
+fn rim_now(run: &JetRun<3>, spacing_m: f64) -> Result<RimModes, String> {
     let p = &run.sim.particles;
-    // The boundary zone: two spacings next to the side faces, which fail by the dashpots' own
-    // action (the other jet measures leave it out too).
-    let inner = half_width_m - 2.0 * spacing_m;
+    // Outside the boundary zone, as the other jet measures.
+    let inner = run.inner_radius_m();
     let pit: Vec<(f64, f64)> = (0..p.len())
         .filter(|&i| {
             let x = &p.position_m[i];
@@ -94,7 +93,7 @@ impl Case for JetRim3d {
             if k % RIM_EVERY_SAMPLES != 0 && t < end_s {
                 return Ok(());
             }
-            last_rim = rim_now(run, spacing_m, scene.domain.half_width_m);
+            last_rim = rim_now(run, spacing_m);
             let seed_us = SEED_ARRIVAL_US + (t - arrival_s) * 1e6;
             match &last_rim {
                 Ok(m) => {

@@ -3,9 +3,12 @@
 //! set, and a rank killed mid-run.
 #![cfg(feature = "mpi")]
 
+mod common;
+
+use common::{assert_succeeded, fresh_path};
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Command;
 
 const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scenes/ranks-3d.toml");
 
@@ -24,22 +27,6 @@ fn rockjet(ranks: usize, args: &[&str]) -> Command {
     };
     command.args(args).args(["--threads", "1"]);
     command
-}
-
-fn succeeded(output: Output) -> Output {
-    assert!(
-        output.status.success(),
-        "{}\n{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    output
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rockjet-mpi-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
 }
 
 /// Each particle's point arrays in a snapshot (a `.vtu`, or the pieces of a `.pvtu`), by id.
@@ -113,15 +100,15 @@ fn steps_of(out: &Path) -> u64 {
 
 #[test]
 fn two_ranks_agree_with_one_and_restart_from_their_checkpoint_set_bitwise() {
-    let (one, two, resumed) = (scratch("one"), scratch("two"), scratch("resumed"));
+    let (one, two, resumed) = (fresh_path("one"), fresh_path("two"), fresh_path("resumed"));
     let path = |d: &Path| d.to_str().unwrap().to_string();
-    succeeded(
-        rockjet(0, &["run", SCENE, "--out", &path(&one)])
+    assert_succeeded(
+        &rockjet(0, &["run", SCENE, "--out", &path(&one)])
             .output()
             .unwrap(),
     );
-    succeeded(
-        rockjet(2, &["run", SCENE, "--out", &path(&two)])
+    assert_succeeded(
+        &rockjet(2, &["run", SCENE, "--out", &path(&two)])
             .output()
             .unwrap(),
     );
@@ -135,8 +122,8 @@ fn two_ranks_agree_with_one_and_restart_from_their_checkpoint_set_bitwise() {
     assert!(difference < 1e-12, "relative difference {difference:e}");
 
     // Stopped half-way and resumed on 2 ranks: the same bytes as the run without a break.
-    succeeded(
-        rockjet(
+    assert_succeeded(
+        &rockjet(
             2,
             &[
                 "run",
@@ -156,8 +143,8 @@ fn two_ranks_agree_with_one_and_restart_from_their_checkpoint_set_bitwise() {
         .unwrap();
     assert_eq!(refused.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&refused.stderr).contains("mpirun -np 2"));
-    succeeded(
-        rockjet(2, &["run", SCENE, "--resume", &path(&resumed)])
+    assert_succeeded(
+        &rockjet(2, &["run", SCENE, "--resume", &path(&resumed)])
             .output()
             .unwrap(),
     );
@@ -207,7 +194,7 @@ fn rank_pid(out: &Path, rank: usize) -> Option<u32> {
 
 #[test]
 fn a_killed_rank_stops_the_run_and_leaves_the_last_checkpoint_set_whole() {
-    let out = scratch("killed");
+    let out = fresh_path("killed");
     let long_scene = out.with_extension("toml");
     let text = std::fs::read_to_string(SCENE)
         .unwrap()
@@ -250,7 +237,7 @@ fn a_killed_rank_stops_the_run_and_leaves_the_last_checkpoint_set_whole() {
     let resumed = rockjet(2, &["run", scene, "--resume", dir, "--stop-after-us", "0"])
         .output()
         .unwrap();
-    succeeded(resumed);
+    assert_succeeded(&resumed);
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(&long_scene);
 }

@@ -2,19 +2,9 @@
 
 mod common;
 
-use common::{run as rockjet, scene_file};
+use common::{assert_succeeded, run as rockjet, scene_file};
 
 use common::TINY_SCENE as TINY;
-
-/// Asserts that the command exited 0, showing its stderr if not.
-fn assert_succeeded(out: &std::process::Output) {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
 
 /// Writes `text` as scene `name` and runs `rockjet run` on it into a folder `out` beside it,
 /// with `extra` arguments; the run's output and that folder.

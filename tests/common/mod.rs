@@ -16,6 +16,16 @@ pub fn run(args: &[&str]) -> Output {
     rockjet().args(args).output().expect("the binary runs")
 }
 
+/// Asserts that a run exited 0, showing its stdout and stderr if not.
+pub fn assert_succeeded(output: &Output) {
+    assert!(
+        output.status.success(),
+        "{}\n{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
 /// A path for one test, unique to this process, with nothing at it.
 pub fn fresh_path(name: &str) -> PathBuf {
     let path = std::env::temp_dir().join(format!("rockjet-test-{name}-{}", std::process::id()));

@@ -27,7 +27,8 @@
 use super::probes::{effective_stress_pa, nearest_stresses_pa};
 use super::{JetInflow, ProbePoint, ResolvedScene, RockDomain, SceneError, ROCK};
 use crate::morphology::columns::{
-    column_depths, connected_fracture, lateral, measure_columns, ColumnPit, FractureReach,
+    column_depths, connected_fracture, lateral, measure_columns, ColumnDepth, ColumnPit,
+    FractureReach,
 };
 use crate::morphology::{measure_pit, pit_profile, PitMeasures, RockPoint};
 use crate::sph::checkpoint::{fnv1a, CheckpointError};
@@ -277,11 +278,24 @@ impl<const D: usize> JetRun<D> {
         self.domain.half_width_m - BOUNDARY_ZONE_SPACINGS * self.spacing_m()
     }
 
-    /// depth(r) of the pit [m] on bins of [`JetRun::pit_bin_m`] out to the boundary zone.
-    pub fn pit_profile(&self) -> Vec<(f64, f64)> {
-        self.pit_profile_of(&self.rock_points())
+    /// depth(r) of the pit [m] on the ring columns the claims read (`crate::morphology::columns`:
+    /// one spacing wide, a 3-D column the mean of its lattice stacks), as (column centre r [m],
+    /// depth [m]), of this process's rock (in a decomposed run, the rank's part).
+    pub fn column_profile(&self) -> Vec<(f64, f64)> {
+        self.columns_of(&self.rock_points())
+            .iter()
+            .map(|c| (c.r_m, c.depth_m))
+            .collect()
     }
 
+    /// The ring columns of `rock` out to the boundary zone, capped above the bottom's.
+    fn columns_of(&self, rock: &[RockPoint]) -> Vec<ColumnDepth> {
+        let dx = self.spacing_m();
+        let deepest = self.domain.depth_m - BOUNDARY_ZONE_SPACINGS * dx;
+        column_depths(rock, dx, self.inner_radius_m(), deepest)
+    }
+
+    /// depth(r) of the pit [m] on bins of [`JetRun::pit_bin_m`] out to the boundary zone.
     fn pit_profile_of(&self, rock: &[RockPoint]) -> Vec<(f64, f64)> {
         pit_profile(
             rock,
@@ -349,7 +363,7 @@ impl<const D: usize> JetRun<D> {
         };
         let reference_volume = |r: &RockSample<D>| r.mass_kg / self.domain.rock_density_kg_m3;
         let rock_points: Vec<RockPoint> = rock.iter().map(|r| self.point_of(r)).collect();
-        let columns = column_depths(&rock_points, dx, self.inner_radius_m(), deepest);
+        let columns = self.columns_of(&rock_points);
         let failed_outside_zone: Vec<&RockSample<D>> =
             failed.iter().copied().filter(|r| outside_zone(r)).collect();
         let failed_positions: Vec<SVector<f64, D>> =

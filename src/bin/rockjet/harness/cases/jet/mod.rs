@@ -219,6 +219,7 @@ struct Record {
     series: Vec<Observation>,
     /// Our time of the jet's arrival (stand-off / u) [s].
     arrival_s: f64,
+    /// The pit's column profile at the run's end (`JetRun::column_profile`): (r [m], depth [m]).
     profile: Vec<(f64, f64)>,
     wall_s: f64,
     /// The energy budget's largest drift over the run (every 10 us), relative to the kinetic

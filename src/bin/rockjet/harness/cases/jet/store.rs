@@ -76,7 +76,7 @@ fn run_into<const D: usize>(record: &mut Record) -> Result<(), String> {
         },
     )?;
     record.mass_error = run.mass_balance_error().map_err(|e| e.to_string())?;
-    record.profile = run.pit_profile();
+    record.profile = run.column_profile();
     Ok(())
 }
 

@@ -24,6 +24,28 @@ const WIDTH: u32 = 900;
 const HEIGHT: u32 = 650;
 const LEGEND_WIDTH: u32 = 300;
 
+/// Margin around a chart, the caption's included [px].
+const MARGIN: u32 = 20;
+/// Smallest caption font [px]: a title too long even at this size runs off the image.
+const SMALLEST_CAPTION: u32 = 12;
+
+/// The caption's font size: `largest` [px], or the largest below it at which `title` fits
+/// `area`'s width inside its margins (a long title shrinks instead of running off both edges).
+fn caption_size<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    largest: u32,
+) -> u32 {
+    let room = area.dim_in_pixel().0.saturating_sub(2 * MARGIN);
+    (SMALLEST_CAPTION..=largest)
+        .rev()
+        .find(|&size| {
+            area.estimate_text_size(title, &("sans-serif", size).into_text_style(area))
+                .is_ok_and(|(width, _)| width <= room)
+        })
+        .unwrap_or(SMALLEST_CAPTION)
+}
+
 /// Draws with `draw` into a temporary file beside `path`, then renames it into place.
 fn write_image(
     path: &Path,
@@ -121,8 +143,11 @@ impl LinePlot<'_> {
         let (plot_area, legend_area) = root.split_horizontally(WIDTH);
         let mut builder = ChartBuilder::on(&plot_area);
         builder
-            .caption(self.title, ("sans-serif", 26))
-            .margin(20)
+            .caption(
+                self.title,
+                ("sans-serif", caption_size(&plot_area, self.title, 26)),
+            )
+            .margin(MARGIN)
             .x_label_area_size(55)
             .y_label_area_size(90);
         let x_range = (x0 - pad_x)..(x1 + pad_x);
@@ -320,8 +345,11 @@ impl FieldPlot<'_> {
         let (plot_area, legend_area) = root.split_horizontally(WIDTH);
         let pad = 0.03 * (x1 - x0).max(y1 - y0).max(1e-12);
         let mut chart = ChartBuilder::on(&plot_area)
-            .caption(self.title.as_str(), ("sans-serif", 24))
-            .margin(20)
+            .caption(
+                self.title.as_str(),
+                ("sans-serif", caption_size(&plot_area, &self.title, 24)),
+            )
+            .margin(MARGIN)
             .x_label_area_size(55)
             .y_label_area_size(90)
             .build_cartesian_2d((x0 - pad)..(x1 + pad), (y0 - pad)..(y1 + pad))
@@ -396,6 +424,21 @@ mod tests {
         assert_eq!(series_colour(&series, 1), RGBColor(200, 30, 30).to_rgba());
         assert_ne!(series_colour(&series, 2), series_colour(&series, 0));
         assert_eq!(series_colour(&series, 3), RGBColor(0, 0, 0).to_rgba());
+    }
+
+    #[test]
+    fn a_long_caption_shrinks_to_fit_and_a_short_one_keeps_its_size() {
+        register_font();
+        let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+        let area = BitMapBackend::with_buffer(&mut pixels, (WIDTH, HEIGHT)).into_drawing_area();
+        assert_eq!(caption_size(&area, "Sod", 26), 26);
+        let long = "Round jet (r-z): pit profiles at seed time 550 us, 330 K (finest resolution, first member; mirrored)";
+        let size = caption_size(&area, long, 26);
+        assert!(size < 26, "{size}");
+        let (width, _) = area
+            .estimate_text_size(long, &("sans-serif", size).into_text_style(&area))
+            .unwrap();
+        assert!(width <= WIDTH - 2 * MARGIN, "{width} px at {size} px");
     }
 
     #[test]

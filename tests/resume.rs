@@ -14,17 +14,8 @@ fn scene_dir(name: &str, text: &str) -> PathBuf {
     path.parent().expect("a folder").to_path_buf()
 }
 
-fn succeeds(out: &Output) {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
 fn run_into(scene: &Path, out: &Path) {
-    succeeds(&rockjet(&[
+    common::assert_succeeded(&rockjet(&[
         "run",
         scene.to_str().unwrap(),
         "--out",
@@ -82,7 +73,7 @@ fn a_run_killed_midway_and_resumed_ends_bitwise_like_one_without_a_break() {
         "--resume",
         b.to_str().unwrap(),
     ]);
-    succeeds(&out);
+    common::assert_succeeded(&out);
     assert_same_outputs(&a, &b, "snapshot_0030.vtu");
     assert_resumed_midway(&out, &b, 150.0);
 }
@@ -137,7 +128,7 @@ fn stop_at_7_us_and_resume(dir: &Path) -> PathBuf {
         "--stop-after-us",
         "7",
     ]);
-    succeeds(&out);
+    common::assert_succeeded(&out);
     assert_eq!(
         lines(&b.join("time_series.csv")),
         1 + 3,
@@ -150,7 +141,7 @@ fn stop_at_7_us_and_resume(dir: &Path) -> PathBuf {
         "--resume",
         b.to_str().unwrap(),
     ]);
-    succeeds(&out);
+    common::assert_succeeded(&out);
     assert_same_outputs(&a, &b, "snapshot_0005.vtu");
     assert_resumed_midway(&out, &b, 20.0);
     b
@@ -240,7 +231,7 @@ fn a_run_that_cannot_write_stops_naming_the_file_and_resumes_from_its_last_check
         "--resume",
         b.to_str().unwrap(),
     ]);
-    succeeds(&out);
+    common::assert_succeeded(&out);
     let resumed_at_us = number_after(&String::from_utf8_lossy(&out.stderr), "at t = ");
     assert!(
         (resumed_at_us - 8.0).abs() < 1e-9,

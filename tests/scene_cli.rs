@@ -39,7 +39,7 @@ fn check_refuses_an_unknown_key_naming_it_and_a_scene_too_big() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("GiB"));
     let path = scene_file("ok", TINY);
     let out = rockjet(&["scene", "check", path.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(0));
+    assert_succeeded(&out);
     assert!(String::from_utf8_lossy(&out.stdout).contains("particles: 25 rock"));
 }
 
@@ -86,7 +86,7 @@ fn an_r_z_run_names_its_whole_ring_volume_and_energies_so() {
 #[test]
 fn a_run_logged_to_a_file_shows_a_line_at_each_5_percent() {
     let (out, _) = run_scene("progress", &common::tiny_scene(20.0, 10.0), &[]);
-    assert_eq!(out.status.code(), Some(0));
+    assert_succeeded(&out);
     let log = String::from_utf8_lossy(&out.stderr);
     let lines: Vec<&str> = log.lines().filter(|l| l.contains(" % t = ")).collect();
     assert_eq!(lines.len(), 20, "{log}");
@@ -146,7 +146,7 @@ fn a_rock_deck_in_one_unit_system_exports_to_another_and_reads_back_the_same_roc
     assert_eq!(export(&from_mpa, "ton-mm-s"), in_mpa);
     assert_eq!(export(&from_mpa, "g-cm-us"), in_mbar);
     let out = rockjet(&["scene", "check", from_mpa.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(0));
+    assert_succeeded(&out);
     // A malformed card: exit 2 naming the deck, its line and the field.
     let broken = with_deck(
         "deck-broken",

@@ -278,14 +278,11 @@ impl<const D: usize> JetRun<D> {
         self.domain.half_width_m - BOUNDARY_ZONE_SPACINGS * self.spacing_m()
     }
 
-    /// depth(r) of the pit [m] on the ring columns the claims read (`crate::morphology::columns`:
-    /// one spacing wide, a 3-D column the mean of its lattice stacks), as (column centre r [m],
-    /// depth [m]), of this process's rock (in a decomposed run, the rank's part).
-    pub fn column_profile(&self) -> Vec<(f64, f64)> {
+    /// d(r) of the pit on the ring columns the claims read (`crate::morphology::columns`: one
+    /// spacing wide, a 3-D column the mean of its lattice stacks, capped where a stack failed
+    /// down to the boundary zone), of this process's rock (in a decomposed run, the rank's part).
+    pub fn column_profile(&self) -> Vec<ColumnDepth> {
         self.columns_of(&self.rock_points())
-            .iter()
-            .map(|c| (c.r_m, c.depth_m))
-            .collect()
     }
 
     /// The ring columns of `rock` out to the boundary zone, capped above the bottom's.

@@ -1,5 +1,5 @@
-//! Helpers shared by the integration tests: the binary under test, scratch folders and the
-//! committed tiny scene (`tests/common/tiny.toml`).
+//! Helpers shared by the integration tests: the binary under test and the check that it
+//! succeeded, scratch folders and the committed tiny scene (`tests/common/tiny.toml`).
 // Each test crate uses only some of these.
 #![allow(dead_code)]
 

@@ -25,25 +25,26 @@ const HEIGHT: u32 = 650;
 const LEGEND_WIDTH: u32 = 300;
 
 /// Margin around a chart, the caption's included [px].
-const MARGIN: u32 = 20;
+const MARGIN_PX: u32 = 20;
 /// Smallest caption font [px]: a title too long even at this size runs off the image.
-const SMALLEST_CAPTION: u32 = 12;
+const SMALLEST_CAPTION_PX: u32 = 12;
 
-/// The caption's font size: `largest` [px], or the largest below it at which `title` fits
-/// `area`'s width inside its margins (a long title shrinks instead of running off both edges).
+/// The caption's font size [px]: the largest up to `largest` at which `title` fits `area`'s
+/// width inside its margins (a long title shrinks instead of running off both edges);
+/// [`SMALLEST_CAPTION_PX`] if none does, or if the text cannot be measured.
 fn caption_size<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
     largest: u32,
 ) -> u32 {
-    let room = area.dim_in_pixel().0.saturating_sub(2 * MARGIN);
-    (SMALLEST_CAPTION..=largest)
+    let room = area.dim_in_pixel().0.saturating_sub(2 * MARGIN_PX);
+    (SMALLEST_CAPTION_PX..=largest)
         .rev()
         .find(|&size| {
             area.estimate_text_size(title, &("sans-serif", size).into_text_style(area))
                 .is_ok_and(|(width, _)| width <= room)
         })
-        .unwrap_or(SMALLEST_CAPTION)
+        .unwrap_or(SMALLEST_CAPTION_PX)
 }
 
 /// Draws with `draw` into a temporary file beside `path`, then renames it into place.
@@ -147,7 +148,7 @@ impl LinePlot<'_> {
                 self.title,
                 ("sans-serif", caption_size(&plot_area, self.title, 26)),
             )
-            .margin(MARGIN)
+            .margin(MARGIN_PX)
             .x_label_area_size(55)
             .y_label_area_size(90);
         let x_range = (x0 - pad_x)..(x1 + pad_x);
@@ -349,7 +350,7 @@ impl FieldPlot<'_> {
                 self.title.as_str(),
                 ("sans-serif", caption_size(&plot_area, &self.title, 24)),
             )
-            .margin(MARGIN)
+            .margin(MARGIN_PX)
             .x_label_area_size(55)
             .y_label_area_size(90)
             .build_cartesian_2d((x0 - pad)..(x1 + pad), (y0 - pad)..(y1 + pad))
@@ -438,7 +439,16 @@ mod tests {
         let (width, _) = area
             .estimate_text_size(long, &("sans-serif", size).into_text_style(&area))
             .unwrap();
-        assert!(width <= WIDTH - 2 * MARGIN, "{width} px at {size} px");
+        assert!(width <= WIDTH - 2 * MARGIN_PX, "{width} px at {size} px");
+        // And it is the largest size that fits.
+        let (wider, _) = area
+            .estimate_text_size(long, &("sans-serif", size + 1).into_text_style(&area))
+            .unwrap();
+        assert!(
+            wider > WIDTH - 2 * MARGIN_PX,
+            "{wider} px at {} px",
+            size + 1
+        );
     }
 
     #[test]

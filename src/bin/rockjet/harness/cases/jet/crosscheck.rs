@@ -20,8 +20,9 @@
 //! of the quarter at 1 mm against pi R^2 / 4 = 12.57 mm^2 (+3.5 %; -4.5 % at 2 mm). The column
 //! measures average an annulus's lattice stacks (since 2026-12-25; before, they pooled its
 //! particles, so that one intact particle anywhere on the ring set its depth, and the quarter's
-//! depth and width read low); the pit profiles in the figure are still the binned profile,
-//! which pools them. The volumes are the failed rock within the inner radius (both geometries
+//! depth and width read low); the pit profiles in the figure are the same columns
+//! (`JetRun::column_profile`; until 2026-12-25 the binned profile, which pooled an annulus's
+//! particles). The volumes are the failed rock within the inner radius (both geometries
 //! leave the boundary zone out), the failed counts in `runs.csv` the quarter's own.
 
 use super::*;

@@ -31,6 +31,7 @@ use crate::harness::{Case, CaseContext, HarnessError, Metric};
 use crate::io::plot::{LinePlot, Series};
 use crate::io::{write_atomic, write_csv};
 use rockjet::eos::FluidKind;
+use rockjet::morphology::columns::ColumnDepth;
 use rockjet::morphology::{three_stage_fit, PitShape, StageFit};
 use rockjet::scene::{Dimension, JetEos, Observation, Scene};
 use rockjet::sph::settings::ViscosityForm;
@@ -219,8 +220,8 @@ struct Record {
     series: Vec<Observation>,
     /// Our time of the jet's arrival (stand-off / u) [s].
     arrival_s: f64,
-    /// The pit's column profile at the run's end (`JetRun::column_profile`): (r [m], depth [m]).
-    profile: Vec<(f64, f64)>,
+    /// The pit's column profile at the run's end (`JetRun::column_profile`).
+    profile: Vec<ColumnDepth>,
     wall_s: f64,
     /// The energy budget's largest drift over the run (every 10 us), relative to the kinetic
     /// energy the jet had brought by then.
@@ -509,8 +510,8 @@ fn profile_series(r: &Record, dashed: bool) -> Series {
             .profile
             .iter()
             .rev()
-            .map(|&(x, d)| (-x * 1e3, -d * 1e3))
-            .chain(r.profile.iter().map(|&(x, d)| (x * 1e3, -d * 1e3)))
+            .map(|c| (-c.r_m * 1e3, -c.depth_m * 1e3))
+            .chain(r.profile.iter().map(|c| (c.r_m * 1e3, -c.depth_m * 1e3)))
             .collect(),
         dashed,
     }

@@ -29,18 +29,21 @@ impl Case for JetScco2VsWater {
             spacing_mm: f64,
             r_m: f64,
             depth_m: f64,
+            /// A stack of the column failed down to the boundary zone: the depth is a lower bound.
+            capped: bool,
         }
         let rows: Vec<ProfileRow> = records
             .iter()
             .flat_map(|r| {
-                r.profile.iter().map(|&(r_m, depth_m)| ProfileRow {
+                r.profile.iter().map(|c| ProfileRow {
                     geometry: r.variant.geometry.name(),
                     member: r.variant.member,
                     fluid: r.variant.fluid.name(),
                     eos: r.variant.eos.name(),
                     spacing_mm: r.variant.spacing_mm,
-                    r_m,
-                    depth_m,
+                    r_m: c.r_m,
+                    depth_m: c.depth_m,
+                    capped: c.capped,
                 })
             })
             .collect();

@@ -1,5 +1,5 @@
-//! Coalescing of thin fluid rings in the axisymmetric geometry, after the particle coalescing
-//! of Vacondio, Rogers, Stansby, Mignosa & Feldman (2013, Comput. Methods Appl. Mech. Eng.
+//! Coalescing of thin fluid rings, and splitting of wide ones, in the axisymmetric geometry,
+//! after the particle coalescing and splitting of Vacondio, Rogers, Stansby, Mignosa & Feldman (2013, Comput. Methods Appl. Mech. Eng.
 //! 256:132) and Feldman & Bonet (2007, Int. J. Numer. Meth. Eng. 72:295).
 //!
 //! A ring keeps its mass as it moves, so its area in the r-z plane, A = m / (2 pi r rho), falls as
@@ -16,11 +16,25 @@
 //! are exact. The pairs are taken greedily in particle order, each ring's partner the nearest
 //! thin ring of its fluid within twice the floor's width, so the result does not depend on the
 //! number of threads.
+//!
+//! The other end: near the axis, where the jet arrives at the wall, the rings stay wide while
+//! their neighbours thin (`impinging-jet` at R / dx = 32: h = 1.1-1.7 dx in the corner of the
+//! axis and the wall, 0.4-0.6 dx two spacings out). [`Simulation::split_wide_rings`] cuts a
+//! fluid ring whose area exceeds a ceiling into two of half its area, the same density, velocity
+//! and specific energy: along z, the daughters a quarter of the parent's width above and below
+//! its centre with half its mass each, or, where a daughter would then stand within half its
+//! own width of a mirror plane (the wall) and closer to it than the parent, along r, at r -+ a quarter width with masses in
+//! proportion to their radii (so both keep the parent's density). Where neither fits (a ring in
+//! the corner itself) it is left whole. Mass, axial momentum and total energy are exact. The
+//! cut changes no field but the resolution: the daughters' kernel sums see what the parent's did
+//! to the first order in their offset.
 
 use super::geometry::Geometry;
 use super::neighbours::CellGrid;
+use super::particles::Particles;
 use super::solver::Simulation;
 use super::SphError;
+use nalgebra::SVector;
 use std::f64::consts::TAU;
 
 /// A partner is sought within this many widths sqrt(floor) of the ring.
@@ -30,15 +44,93 @@ const PARTNER_REACH_WIDTHS: f64 = 2.0;
 const INTERVAL_STEPS: u64 = 10;
 
 impl<const D: usize> Simulation<D> {
-    /// Coalesces the thin rings every few steps when `ring_coalescing` is on, with its floor in
-    /// squares of `spacing_m`, the spacing the particles were laid at; returns how many rings
-    /// were merged away (0 when off, planar, or not due).
+    /// Every few steps, splits the wide rings when `ring_splitting` is on, then coalesces the
+    /// thin ones when `ring_coalescing` is on, each with its area limit in squares of
+    /// `spacing_m`, the spacing the particles were laid at; returns how many rings were merged
+    /// away (0 when off, planar, or not due).
     pub fn coalesce_if_due(&mut self, spacing_m: f64) -> Result<usize, SphError> {
-        let fraction = self.settings().ring_coalescing;
-        if fraction <= 0.0 || self.steps() % INTERVAL_STEPS != 0 {
+        if self.steps() % INTERVAL_STEPS != 0 {
             return Ok(0);
         }
-        self.coalesce_thin_rings(fraction * spacing_m * spacing_m)
+        let cell_m2 = spacing_m * spacing_m;
+        let ceiling = self.settings().ring_splitting;
+        if ceiling > 0.0 {
+            self.split_wide_rings(ceiling * cell_m2)?;
+        }
+        let fraction = self.settings().ring_coalescing;
+        if fraction <= 0.0 {
+            return Ok(0);
+        }
+        self.coalesce_thin_rings(fraction * cell_m2)
+    }
+
+    /// Splits each fluid ring (outside the inflow buffer) whose area in the r-z plane exceeds
+    /// `max_area_m2` in two (module doc); returns how many were split. Nothing happens in the
+    /// planar geometry, or with a ceiling that is not positive and finite.
+    pub fn split_wide_rings(&mut self, max_area_m2: f64) -> Result<usize, SphError> {
+        if self.settings().geometry != Geometry::Axisymmetric
+            || !(max_area_m2.is_finite() && max_area_m2 > 0.0)
+        {
+            return Ok(0);
+        }
+        let wide: Vec<usize> = (0..self.particles.len())
+            .filter(|&i| {
+                self.materials[self.particles.material[i] as usize].shear_modulus_pa() == 0.0
+                    && !self.in_inflow_buffer(i)
+                    && self.area_m2(i) > max_area_m2
+            })
+            .collect();
+        let mut daughters = Particles::<D>::default();
+        let mut alphas = Vec::new();
+        for i in wide {
+            let area = self.area_m2(i);
+            let offset = 0.25 * area.sqrt();
+            // A daughter's own half width, sqrt(A / 2) / 2: the axis floor's default reach.
+            let clearance = 0.5 * (0.5 * area).sqrt();
+            let p = &self.particles;
+            let (x, m) = (p.position_m[i], p.mass_kg[i]);
+            // A daughter stands half its width inside each mirror plane, or no closer to it
+            // than the parent.
+            let fits = |y: &SVector<f64, D>| {
+                self.mirrors
+                    .iter()
+                    .all(|plane| plane.depth(y) >= plane.depth(&x).min(clearance))
+            };
+            let shifted = |axis: usize, by: f64| {
+                let mut y = x;
+                y[axis] += by;
+                y
+            };
+            let along_z = (shifted(D - 1, offset), shifted(D - 1, -offset));
+            let along_r = (shifted(0, offset), shifted(0, -offset));
+            let (kept, new, kept_mass) = if fits(&along_z.0) && fits(&along_z.1) {
+                (along_z.0, along_z.1, 0.5 * m)
+            } else if fits(&along_r.0) && fits(&along_r.1) {
+                (along_r.0, along_r.1, m * along_r.0[0] / (2.0 * x[0]))
+            } else {
+                continue;
+            };
+            let (v, rho, e, material) = (
+                p.velocity_m_s[i],
+                p.density_kg_m3[i],
+                p.energy_j_kg[i],
+                p.material[i],
+            );
+            daughters.push(new, v, m - kept_mass, rho, e, material);
+            alphas.push(self.viscosity_alpha[i]);
+            let p = &mut self.particles;
+            p.position_m[i] = kept;
+            p.mass_kg[i] = kept_mass;
+        }
+        let split = alphas.len();
+        if split > 0 {
+            self.particles.extend(&daughters);
+            let n = self.particles.len();
+            self.eq_strain_rate.resize(n, 0.0);
+            self.viscosity_alpha.extend_from_slice(&alphas);
+            self.refresh_after_change()?;
+        }
+        Ok(split)
     }
 
     /// Merges pairs of neighbouring fluid rings whose areas in the r-z plane are both below
@@ -143,10 +235,9 @@ impl<const D: usize> Simulation<D> {
 mod tests {
     use super::*;
     use crate::eos::ideal_gas::IdealGas;
+    use crate::sph::boundary::{MirrorKind, MirrorPlane};
     use crate::sph::model::{FluidModel, MaterialModel};
-    use crate::sph::particles::Particles;
     use crate::sph::settings::SphSettings;
-    use nalgebra::SVector;
 
     fn rings(thin_area_m2: f64) -> Simulation<2> {
         let mut p = Particles::<2>::default();
@@ -212,6 +303,107 @@ mod tests {
             sim.step(f64::INFINITY).expect("steps");
         }
         assert!(sim.coalesce_if_due(dx).expect("due") > 0);
+    }
+
+    fn total_axial_momentum(sim: &Simulation<2>) -> f64 {
+        let p = &sim.particles;
+        (0..p.len())
+            .map(|i| p.mass_kg[i] * p.velocity_m_s[i][1])
+            .sum()
+    }
+
+    #[test]
+    fn splitting_wide_rings_keeps_mass_axial_momentum_and_energy_and_halves_their_areas() {
+        let dx = 1e-3;
+        let mut sim = rings(2.0 * dx * dx);
+        let mass: f64 = sim.particles.mass_kg.iter().sum();
+        let (axial, energy) = (total_axial_momentum(&sim), sim.energy_budget_j());
+        let densities = sim.particles.density_kg_m3.clone();
+        assert_eq!(sim.split_wide_rings(1.2 * dx * dx).expect("splits"), 24);
+        let p = &sim.particles;
+        assert_eq!(p.len(), 48);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-30);
+        assert!(close(p.mass_kg.iter().sum(), mass));
+        assert!((total_axial_momentum(&sim) - axial).abs() <= 1e-12 * mass * 30.0);
+        assert!(close(sim.energy_budget_j(), energy));
+        for i in 0..p.len() {
+            assert!(
+                close(sim.area_m2(i), dx * dx),
+                "ring {i}: {} m^2",
+                sim.area_m2(i)
+            );
+        }
+        // Away from every mirror the cut is along z: the daughters keep the parent's radius and
+        // density, a quarter width (0.35 mm) either side of its height.
+        for k in 0..24 {
+            assert_eq!(p.position_m[k][0], p.position_m[24 + k][0]);
+            assert!(close(
+                p.position_m[k][1] - p.position_m[24 + k][1],
+                0.5 * (2e-6f64).sqrt()
+            ));
+            assert_eq!(p.density_kg_m3[24 + k], densities[k]);
+        }
+        // Halves of 1 dx^2 are below the ceiling: a second pass splits nothing.
+        assert_eq!(sim.split_wide_rings(1.2 * dx * dx).expect("runs"), 0);
+    }
+
+    #[test]
+    fn a_wide_ring_at_a_wall_is_split_along_r_and_one_in_its_corner_with_the_axis_is_not() {
+        let (dx, rho) = (1e-3, 1000.0);
+        let area = 2.0 * dx * dx;
+        let mut p = Particles::<2>::default();
+        for r in [10.0 * dx, 0.4 * dx] {
+            let x = SVector::from([r, 0.3 * dx]);
+            p.push(
+                x,
+                SVector::from([5.0, -20.0]),
+                TAU * r * rho * area,
+                rho,
+                1e5,
+                0,
+            );
+        }
+        let fluid: Box<dyn MaterialModel<2>> = Box::new(FluidModel {
+            eos: IdealGas::new(1.4).expect("valid"),
+            min_density_kg_m3: 0.0,
+        });
+        let settings = SphSettings {
+            geometry: Geometry::Axisymmetric,
+            ..SphSettings::default()
+        };
+        let wall = MirrorPlane {
+            axis: 1,
+            position_m: 0.0,
+            material_above: true,
+            kind: MirrorKind::FreeSlip,
+        };
+        let mut sim = Simulation::new(p, vec![fluid], settings, vec![wall], vec![]).expect("valid");
+        assert_eq!(sim.split_wide_rings(1.2 * dx * dx).expect("splits"), 1);
+        let p = &sim.particles;
+        assert_eq!(p.len(), 3);
+        let offset = 0.25 * area.sqrt();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+        // The ring at the wall: two rings at its height, r -+ a quarter width, of its density.
+        assert!(close(p.position_m[0][0], 10.0 * dx + offset));
+        assert!(close(p.position_m[2][0], 10.0 * dx - offset));
+        for k in [0, 2] {
+            assert_eq!(p.position_m[k][1], 0.3 * dx);
+            assert!(close(sim.area_m2(k), 0.5 * area), "ring {k}");
+        }
+        // The ring in the corner is whole.
+        assert_eq!(p.position_m[1], SVector::from([0.4 * dx, 0.3 * dx]));
+        assert!(close(sim.area_m2(1), area));
+    }
+
+    #[test]
+    fn a_splitting_ceiling_below_one_spacing_squared_is_refused() {
+        for (ceiling, valid) in [(0.0, true), (0.5, false), (1.2, true), (5.0, false)] {
+            let settings = SphSettings {
+                ring_splitting: ceiling,
+                ..SphSettings::default()
+            };
+            assert_eq!(settings.check().is_ok(), valid, "{ceiling}");
+        }
     }
 
     #[test]

@@ -67,6 +67,11 @@ pub struct SphSettings {
     /// takes 3-4x fewer steps with the wall's load within 3 %, but its pressure integral at the
     /// wall 10-25 % low (verification/README.md).
     pub ring_coalescing: f64,
+    /// The area ceiling of the r-z fluid rings' splitting (`super::coalescing`), in squares of
+    /// the spacing the particles were laid at; 0 switches it off (default). At 1.2
+    /// `impinging-jet`'s corner of the axis and the wall keeps h near the spacing (a throwaway
+    /// variant at R / dx = 32: water's stagnation fit 1.1 % against 20 %; verification/README.md).
+    pub ring_splitting: f64,
     /// The fluids' axis floor in r-z, in widths of the ring's cross-section sqrt(A) (A = m / eta,
     /// the particle's area): a fluid ring whose centre comes closer to the axis than this is
     /// reflected back outside it (the axis in `super::geometry`). 0.5 (default): an annulus of that
@@ -106,6 +111,7 @@ impl Default for SphSettings {
             density_diffusion: 0.0,
             density_diffusion_correction: false,
             ring_coalescing: 0.0,
+            ring_splitting: 0.0,
             axis_floor: 0.5,
             cfl: 0.3,
             force_cfl: 0.25,
@@ -213,6 +219,16 @@ impl SphSettings {
             0.0..=0.5,
             "must lie in [0, 0.5] (squares of the spacing)",
         )?;
+        // A ring split in two leaves halves above half the ceiling, so a ceiling of at least one
+        // spacing^2 keeps them above any coalescing floor (at most 0.5): no split is merged back.
+        if self.ring_splitting != 0.0 {
+            within(
+                "ring_splitting",
+                self.ring_splitting,
+                1.0..=4.0,
+                "must be 0 or lie in [1, 4] (squares of the spacing)",
+            )?;
+        }
         // Beyond half a width the floor would hold off the axis a ring whose annulus fits.
         within(
             "axis_floor",

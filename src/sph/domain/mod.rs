@@ -189,7 +189,7 @@ impl<const D: usize> Simulation<D> {
     /// (each rank builds the whole scene), it keeps this rank's slab of them, with their
     /// history, and evaluates the rates with the halo. The slab axis is the one along which the
     /// particles spread furthest. Ring coalescing (`SphSettings::ring_coalescing`) is refused:
-    /// its partners are sought among a rank's own particles.
+    /// its partners are sought among a rank's own particles; so is ring splitting.
     pub fn distribute(&mut self, comm: Box<dyn Communicator>) -> Result<(), SphError> {
         if self.settings.ring_coalescing > 0.0 {
             // A ring's partner may sit on another rank: the merges would depend on the cuts.
@@ -197,6 +197,14 @@ impl<const D: usize> Simulation<D> {
                 name: "ring_coalescing",
                 value: self.settings.ring_coalescing,
                 reason: "must be 0 in a decomposed run (rings are not merged across ranks)",
+            });
+        }
+        if self.settings.ring_splitting > 0.0 {
+            // The new rings would need ids and owners agreed across the ranks.
+            return Err(SphError::InvalidSetting {
+                name: "ring_splitting",
+                value: self.settings.ring_splitting,
+                reason: "must be 0 in a decomposed run (rings are not split across ranks)",
             });
         }
         let p = &self.particles;

@@ -1,8 +1,9 @@
 //! Case `impinging-jet`: the seed's round jet (radius 4 mm, the nozzle's exit state at 60 MPa,
 //! 330 K) in r-z onto a rigid wall, fed through an inlet two diameters above it, to a steady
 //! state; fitted-Grüneisen CO2 and LS-DYNA water, each with the fixed viscosity (alpha = 1,
-//! beta = 2) beside the switch, the switch with density diffusion and the switch with the thin
-//! rings coalesced (`rockjet::sph::coalescing`, ungated), at three resolutions or more; and one
+//! beta = 2) beside the switch, the switch with density diffusion, the switch with the thin
+//! rings coalesced and the switch with the wide rings split (`rockjet::sph::coalescing`; both
+//! ungated), at three resolutions or more; and one
 //! run of each fluid onto the elastic block of `water-column`.
 //!
 //! Exact references (all for the case's own EOS):
@@ -75,6 +76,10 @@ const BLOCK_MARGIN_SPACINGS: f64 = 4.0;
 /// thinner than 0.3 dx^2 (h below 0.71 dx) merge in pairs. Chosen after trying 0.3 and 0.45 at
 /// R / dx = 16 (water: errors within a per cent of each other, 3.6x and 4.7x faster).
 const COALESCING_AREA_SPACINGS2: f64 = 0.3;
+/// The splitting's area ceiling, in squares of the spacing (`rockjet::sph::coalescing`): rings
+/// wider than 1.2 dx^2 (h above 1.42 dx, against 1.3 dx as laid) are cut in two. The one value
+/// tried (a throwaway run, 2026-12-25), not tuned.
+const SPLITTING_AREA_SPACINGS2: f64 = 1.2;
 /// The band next to the axis the stagnation fit leaves out, in smoothing lengths of the
 /// lattice (2h: a kernel's reach).
 const AXIS_BAND_SMOOTHING_LENGTHS: f64 = 2.0;
@@ -93,14 +98,16 @@ enum Numerics {
     Switch,
     SwitchDiffusion,
     SwitchCoalescing,
+    SwitchSplitting,
 }
 
 impl Numerics {
-    const ALL: [Numerics; 4] = [
+    const ALL: [Numerics; 5] = [
         Numerics::Fixed,
         Numerics::Switch,
         Numerics::SwitchDiffusion,
         Numerics::SwitchCoalescing,
+        Numerics::SwitchSplitting,
     ];
 
     fn name(self) -> &'static str {
@@ -109,6 +116,7 @@ impl Numerics {
             Numerics::Switch => "switch",
             Numerics::SwitchDiffusion => "switch + delta-SPH",
             Numerics::SwitchCoalescing => "switch + coalescing",
+            Numerics::SwitchSplitting => "switch + splitting",
         }
     }
 
@@ -126,6 +134,11 @@ impl Numerics {
             Numerics::SwitchCoalescing => SphSettings {
                 viscosity: ViscosityForm::Switch,
                 ring_coalescing: COALESCING_AREA_SPACINGS2,
+                ..fixed
+            },
+            Numerics::SwitchSplitting => SphSettings {
+                viscosity: ViscosityForm::Switch,
+                ring_splitting: SPLITTING_AREA_SPACINGS2,
                 ..fixed
             },
             Numerics::SwitchDiffusion => SphSettings {
@@ -730,9 +743,14 @@ impl Case for ImpingingJet {
     fn run(&self, ctx: &CaseContext) -> Result<Vec<Metric>, HarnessError> {
         let cells = |numerics: Numerics| -> &[usize] {
             match (ctx.mode, numerics) {
-                (Mode::Full, Numerics::Switch | Numerics::SwitchCoalescing) => &CELLS_FULL,
+                (
+                    Mode::Full,
+                    Numerics::Switch | Numerics::SwitchCoalescing | Numerics::SwitchSplitting,
+                ) => &CELLS_FULL,
                 (Mode::Full, _) => &CELLS_FULL_COMPARED,
-                (_, Numerics::Switch | Numerics::SwitchCoalescing) => &CELLS_QUICK,
+                (_, Numerics::Switch | Numerics::SwitchCoalescing | Numerics::SwitchSplitting) => {
+                    &CELLS_QUICK
+                }
                 _ => &CELLS_QUICK_COMPARED,
             }
         };

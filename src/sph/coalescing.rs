@@ -25,7 +25,10 @@
 //! its centre with half its mass each, or, where a daughter would then stand within half its
 //! own width of a mirror plane (the wall) and closer to it than the parent, along r, at r -+ a quarter width with masses in
 //! proportion to their radii (so both keep the parent's density). Where neither fits (a ring in
-//! the corner itself) it is left whole. Mass, axial momentum and total energy are exact. The
+//! the corner itself) it is left whole. Only mirror planes are seen: a solid surface made of
+//! particles (a rock) is not, so a daughter may stand a quarter width nearer to one than its
+//! parent (measured on the rigid wall of `impinging-jet` only). Mass, axial momentum and total
+//! energy are exact. The
 //! cut changes no field but the resolution: the daughters' kernel sums see what the parent's did
 //! to the first order in their offset.
 
@@ -47,21 +50,20 @@ impl<const D: usize> Simulation<D> {
     /// Every few steps, splits the wide rings when `ring_splitting` is on, then coalesces the
     /// thin ones when `ring_coalescing` is on, each with its area limit in squares of
     /// `spacing_m`, the spacing the particles were laid at; returns how many rings were merged
-    /// away (0 when off, planar, or not due).
+    /// away (0 when off, planar, or not due), not how many were split.
     pub fn coalesce_if_due(&mut self, spacing_m: f64) -> Result<usize, SphError> {
         if self.steps() % INTERVAL_STEPS != 0 {
             return Ok(0);
         }
-        let cell_m2 = spacing_m * spacing_m;
         let ceiling = self.settings().ring_splitting;
         if ceiling > 0.0 {
-            self.split_wide_rings(ceiling * cell_m2)?;
+            self.split_wide_rings(ceiling * spacing_m * spacing_m)?;
         }
         let fraction = self.settings().ring_coalescing;
         if fraction <= 0.0 {
             return Ok(0);
         }
-        self.coalesce_thin_rings(fraction * cell_m2)
+        self.coalesce_thin_rings(fraction * spacing_m * spacing_m)
     }
 
     /// Splits each fluid ring (outside the inflow buffer) whose area in the r-z plane exceeds
@@ -81,7 +83,7 @@ impl<const D: usize> Simulation<D> {
             })
             .collect();
         let mut daughters = Particles::<D>::default();
-        let mut alphas = Vec::new();
+        let (mut alphas, mut parents) = (Vec::new(), Vec::new());
         for i in wide {
             let area = self.area_m2(i);
             let offset = 0.25 * area.sqrt();
@@ -118,6 +120,7 @@ impl<const D: usize> Simulation<D> {
             );
             daughters.push(new, v, m - kept_mass, rho, e, material);
             alphas.push(self.viscosity_alpha[i]);
+            parents.push(i);
             let p = &mut self.particles;
             p.position_m[i] = kept;
             p.mass_kg[i] = kept_mass;
@@ -128,6 +131,13 @@ impl<const D: usize> Simulation<D> {
             let n = self.particles.len();
             self.eq_strain_rate.resize(n, 0.0);
             self.viscosity_alpha.extend_from_slice(&alphas);
+            // The daughters' last rates are their parents', which the switch's limiter reads.
+            let inherited: Vec<_> = parents
+                .iter()
+                .filter_map(|&i| self.rates.get(i))
+                .copied()
+                .collect();
+            self.rates.extend(inherited);
             self.refresh_after_change()?;
         }
         Ok(split)
@@ -378,7 +388,13 @@ mod tests {
             kind: MirrorKind::FreeSlip,
         };
         let mut sim = Simulation::new(p, vec![fluid], settings, vec![wall], vec![]).expect("valid");
+        let (mass, energy) = (
+            sim.particles.mass_kg.iter().sum::<f64>(),
+            sim.energy_budget_j(),
+        );
         assert_eq!(sim.split_wide_rings(1.2 * dx * dx).expect("splits"), 1);
+        assert!((sim.particles.mass_kg.iter().sum::<f64>() - mass).abs() <= 1e-12 * mass);
+        assert!((sim.energy_budget_j() - energy).abs() <= 1e-12 * energy.abs());
         let p = &sim.particles;
         assert_eq!(p.len(), 3);
         let offset = 0.25 * area.sqrt();
@@ -396,7 +412,7 @@ mod tests {
     }
 
     #[test]
-    fn a_splitting_ceiling_below_one_spacing_squared_is_refused() {
+    fn a_splitting_ceiling_outside_one_to_four_spacings_squared_is_refused() {
         for (ceiling, valid) in [(0.0, true), (0.5, false), (1.2, true), (5.0, false)] {
             let settings = SphSettings {
                 ring_splitting: ceiling,

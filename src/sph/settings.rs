@@ -68,9 +68,10 @@ pub struct SphSettings {
     /// wall 10-25 % low (verification/README.md).
     pub ring_coalescing: f64,
     /// The area ceiling of the r-z fluid rings' splitting (`super::coalescing`), in squares of
-    /// the spacing the particles were laid at; 0 switches it off (default). At 1.2
-    /// `impinging-jet`'s corner of the axis and the wall keeps h near the spacing (a throwaway
-    /// variant at R / dx = 32: water's stagnation fit 1.1 % against 20 %; verification/README.md).
+    /// the spacing the particles were laid at; 0 switches it off (default). At 1.2 the rings in
+    /// `impinging-jet`'s corner of the axis and the wall keep h at 1.1-1.2 dx (1.6-1.7 dx without;
+    /// R / dx = 16, 32); its effect on the stagnation pressure is within the axis noise so far
+    /// (verification/README.md). Mirror planes only: see the module.
     pub ring_splitting: f64,
     /// The fluids' axis floor in r-z, in widths of the ring's cross-section sqrt(A) (A = m / eta,
     /// the particle's area): a fluid ring whose centre comes closer to the axis than this is

@@ -88,6 +88,9 @@ const AXIS_BAND_SMOOTHING_LENGTHS: f64 = 2.0;
 /// thins (its area falls as 1 / r), and so do its h and the time step.
 const CELLS_QUICK: [usize; 3] = [4, 8, 16];
 const CELLS_QUICK_COMPARED: [usize; 2] = [4, 8];
+/// The splitting's resolutions: below R / dx = 16 no ring grows past its ceiling (measured).
+const CELLS_SPLITTING_QUICK: [usize; 1] = [16];
+const CELLS_SPLITTING_FULL: [usize; 2] = [16, 32];
 const CELLS_FULL: [usize; 4] = [4, 8, 16, 32];
 const CELLS_FULL_COMPARED: [usize; 3] = [4, 8, 16];
 
@@ -743,14 +746,11 @@ impl Case for ImpingingJet {
     fn run(&self, ctx: &CaseContext) -> Result<Vec<Metric>, HarnessError> {
         let cells = |numerics: Numerics| -> &[usize] {
             match (ctx.mode, numerics) {
-                (
-                    Mode::Full,
-                    Numerics::Switch | Numerics::SwitchCoalescing | Numerics::SwitchSplitting,
-                ) => &CELLS_FULL,
+                (Mode::Full, Numerics::Switch | Numerics::SwitchCoalescing) => &CELLS_FULL,
+                (Mode::Full, Numerics::SwitchSplitting) => &CELLS_SPLITTING_FULL,
                 (Mode::Full, _) => &CELLS_FULL_COMPARED,
-                (_, Numerics::Switch | Numerics::SwitchCoalescing | Numerics::SwitchSplitting) => {
-                    &CELLS_QUICK
-                }
+                (_, Numerics::Switch | Numerics::SwitchCoalescing) => &CELLS_QUICK,
+                (_, Numerics::SwitchSplitting) => &CELLS_SPLITTING_QUICK,
                 _ => &CELLS_QUICK_COMPARED,
             }
         };

@@ -260,6 +260,12 @@ mod tests {
                 p.push(x, v, mass, rho, 1e5 * (1 + k + l) as f64, 0);
             }
         }
+        gas_rings(p, vec![])
+    }
+
+    /// An r-z simulation of ideal-gas rings `p` with the mirror planes `mirrors` (the axis
+    /// added).
+    fn gas_rings(p: Particles<2>, mirrors: Vec<MirrorPlane>) -> Simulation<2> {
         let fluid: Box<dyn MaterialModel<2>> = Box::new(FluidModel {
             eos: IdealGas::new(1.4).expect("valid"),
             min_density_kg_m3: 0.0,
@@ -268,7 +274,7 @@ mod tests {
             geometry: Geometry::Axisymmetric,
             ..SphSettings::default()
         };
-        Simulation::new(p, vec![fluid], settings, vec![], vec![]).expect("valid")
+        Simulation::new(p, vec![fluid], settings, mirrors, vec![]).expect("valid")
     }
 
     #[test]
@@ -373,21 +379,13 @@ mod tests {
                 0,
             );
         }
-        let fluid: Box<dyn MaterialModel<2>> = Box::new(FluidModel {
-            eos: IdealGas::new(1.4).expect("valid"),
-            min_density_kg_m3: 0.0,
-        });
-        let settings = SphSettings {
-            geometry: Geometry::Axisymmetric,
-            ..SphSettings::default()
-        };
         let wall = MirrorPlane {
             axis: 1,
             position_m: 0.0,
             material_above: true,
             kind: MirrorKind::FreeSlip,
         };
-        let mut sim = Simulation::new(p, vec![fluid], settings, vec![wall], vec![]).expect("valid");
+        let mut sim = gas_rings(p, vec![wall]);
         let (mass, energy) = (
             sim.particles.mass_kg.iter().sum::<f64>(),
             sim.energy_budget_j(),
